@@ -114,7 +114,7 @@ class StepContext(NamedTuple):
     """Measured (a_x, a_y[, yaw acceleration])."""
     velocity_slip: FloatArray | None = None
     """Slip changes per unit velocity error (module docstring), shape (2, 2, 4): [kappa, -tan alpha] x
-    [v_x, v_y error] x wheel [1/(m/s)]; None until :meth:`MeasurementModel.prepare` fills it."""
+    [v_x, v_y error] x wheel [1/(m/s)]; None if prepared for forces alone (:meth:`MeasurementModel.prepare`)."""
     noise: FloatArray | None = None
     """Covariance the inputs' noise and the force model's error add to R this step (module
     docstring), shape (len(z), len(z)); None: nothing added."""
@@ -164,13 +164,16 @@ class MeasurementModel:
         self._px, self._py = positions[:, 0].copy(), positions[:, 1].copy()
         self._radii = np.asarray(vehicle.wheel_radii(), dtype=np.float64)
 
-    def prepare(self, measurement: VehicleMeasurement) -> StepContext:
+    def prepare(self, measurement: VehicleMeasurement, *, for_filter: bool = True) -> StepContext:
         """The friction-independent part of a step (module docstring).
 
         Parameters
         ----------
         measurement : VehicleMeasurement
             Finite values.
+        for_filter : bool
+            Also the terms only a filter step uses (``velocity_slip``, ``noise``); False
+            for forces alone (wheel speeds faster than the filter's rate).
 
         Returns
         -------
@@ -197,8 +200,8 @@ class MeasurementModel:
             steer=steer,
             drag=float(aerodynamic_drag(self.vehicle, m.vx)),
             z=z,
-            velocity_slip=self.velocity_slip(slips, steer),
-            noise=self.input_noise(slips, c.kx, c.ky, steer, z),
+            velocity_slip=self.velocity_slip(slips, steer) if for_filter else None,
+            noise=self.input_noise(slips, c.kx, c.ky, steer, z) if for_filter else None,
         )
 
     def velocity_slip(self, slips: WheelKinematics, steer: FloatArray) -> FloatArray:

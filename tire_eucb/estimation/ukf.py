@@ -104,6 +104,11 @@ SIGMA_KAPPA = 0.0
 """Merwe's kappa: with alpha = 1, lambda = 0 and the centre point's mean weight is 0, no weight negative."""
 
 
+CAP_TOLERANCE = 1e-9
+"""Relative excess of a variance over its cap that is let pass: rounding of the velocity
+errors' ``phi^2 P + (1 - phi^2) cap`` at the cap, not growth."""
+
+
 VELOCITY_ERRORS = ("vx_error", "vy_error")
 """The odometry's velocity errors, filter states after the friction ones when
 ``EstimatorSettings.velocity_correlation`` > 0 (module docstring)."""
@@ -119,6 +124,7 @@ class _Innovation(NamedTuple):
     s: FloatArray
     s_inv: FloatArray
     pxz: FloatArray
+    jacobian: FloatArray
     excitation: FloatArray
     d2: float
 
@@ -165,6 +171,10 @@ class FrictionEstimator:
             self._caps[n_mu:] = (s.vx_std**2, s.vy_std**2)
             self._initial_p[n_mu:, n_mu:] = np.diag(self._caps[n_mu:])
         points = MerweScaledSigmaPoints(n, SIGMA_ALPHA, SIGMA_BETA, SIGMA_KAPPA, sqrt_method=upper_sqrt)
+        self._sigma_scale = SIGMA_ALPHA**2 * (n + SIGMA_KAPPA)  # lambda + n of filterpy's sigma_points
+        self._road_correlation = np.zeros((n, n))
+        self._road_correlation[:n_mu, :n_mu] = s.state_covariance(n_mu, 1.0)
+        self._decay = np.ones(n)
         self._ukf = UnscentedKalmanFilter(
             dim_x=n, dim_z=2, dt=0.0, hx=None, fx=_random_walk, points=points, sqrt_fn=upper_sqrt
         )
@@ -175,8 +185,7 @@ class FrictionEstimator:
 
     def _initialise(self) -> None:
         self._ukf.x = self._initial_x.copy()
-        self._ukf.P = self._initial_p.copy()
-        self._ukf.sigmas_f = self._ukf.points_fn.sigma_points(self._ukf.x, self._ukf.P)
+        self._draw_sigma_points(self._initial_p.copy())
         self._t: float | None = None
         self._gated_in_a_row = 0
         self._relaxed.reset()
@@ -247,8 +256,7 @@ class FrictionEstimator:
             if self._gated_in_a_row < self.settings.gate_accept_after:
                 return self._report(t, reset=reset, gated=True, innovation=innovation, observed=observed)
             change = True
-            self._ukf.P = self._initial_p.copy()
-            self._ukf.sigmas_f = self._ukf.points_fn.sigma_points(self._ukf.x, self._ukf.P)
+            self._draw_sigma_points(self._initial_p.copy())
             reopened = self._innovation(context)
             if reopened is not None:
                 innovation = reopened
@@ -269,24 +277,40 @@ class FrictionEstimator:
         results directly, a third of the filter step's cost saved.
         """
         ukf, s, n_mu = self._ukf, self.settings, self._n_mu
-        n = len(ukf.x)
-        q = np.zeros((n, n))
-        q[:n_mu, :n_mu] = s.state_covariance(n_mu, s.mu_random_walk**2 * dt)
+        q = self._road_correlation * (s.mu_random_walk**2 * dt)
         p = ukf.P
         if self._velocity_states:
             phi = math.exp(-dt / s.velocity_correlation)
-            decay = np.ones(n)
+            decay = self._decay.copy()
             decay[n_mu:] = phi
             ukf.x = ukf.x * decay
             p = p * np.outer(decay, decay)
             q[n_mu:, n_mu:] = np.diag(self._caps[n_mu:] * (1.0 - phi * phi))
         ukf.Q = q
         p = p + q
-        if np.any(np.diag(p) > self._caps):
-            p = repair_covariance(cap_variances(p, self._caps))
+        if np.any(np.diag(p) > self._caps * (1.0 + CAP_TOLERANCE)):
+            p = cap_variances(p, self._caps)
+        self._draw_sigma_points(p)
+        ukf.x_prior, ukf.P_prior = ukf.x.copy(), ukf.P.copy()
+
+    def _draw_sigma_points(self, p: FloatArray) -> None:
+        """Set P (repaired if it is not positive definite) and draw the sigma points about x from it.
+
+        The points of filterpy's ``MerweScaledSigmaPoints.sigma_points(x, P)``, in one
+        expression instead of its loop over the states: the mean, then the mean plus and
+        minus each row of the upper factor ``U`` of ``(lambda + n) P`` (``U^T U``). The
+        Cholesky factorisation is also the test of positive definiteness, so a P that
+        fails it is repaired (:func:`.covariance.repair_covariance`) and factored again.
+        """
+        ukf = self._ukf
+        try:
+            u = np.linalg.cholesky(self._sigma_scale * p).T
+        except np.linalg.LinAlgError:
+            p = repair_covariance(p)
+            u = np.linalg.cholesky(self._sigma_scale * p).T
         ukf.P = p
-        ukf.sigmas_f = ukf.points_fn.sigma_points(ukf.x, p)
-        ukf.x_prior, ukf.P_prior = ukf.x.copy(), p.copy()
+        x = ukf.x
+        ukf.sigmas_f = np.vstack((x, x + u, x - u))
 
     def _innovation(self, context: StepContext) -> _Innovation | None:
         ukf, s = self._ukf, self.settings
@@ -308,7 +332,7 @@ class FrictionEstimator:
             # for the observability of friction the velocity errors are noise: add their share
             jv = jacobian[:, n_mu:]
             r = r + jv @ ukf.P[n_mu:, n_mu:] @ jv.T
-        return _Innovation(y, cov, cov_inv, pxz, excitation(jacobian, r), d2)
+        return _Innovation(y, cov, cov_inv, pxz, jacobian, excitation(jacobian, r), d2)
 
     def _observed(self, innovation: _Innovation) -> NDArray[np.bool_]:
         """Rule 5 per state: friction states by their excitation, the velocity errors always.
@@ -330,7 +354,7 @@ class FrictionEstimator:
             # columns of J = P_zx P^-1), the rest kept: an unobserved state moves only through
             # its correlation with the observed ones (the road scales both, settings.mu_correlation),
             # never on its own weak, model-error dominated sensitivity; S keeps their spread as noise.
-            jacobian = sensitivity(pxz, ukf.P)
+            jacobian = innovation.jacobian.copy()
             jacobian[:, ~observed] = 0.0
             gain = (ukf.P @ jacobian.T) @ innovation.s_inv
         if not friction:

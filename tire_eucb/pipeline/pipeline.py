@@ -240,13 +240,14 @@ class Pipeline:
             vx=vx, vy=vy, yaw_rate=imu.yaw_rate, steer=steer, wheel_speeds=speeds, ax=imu.ax, ay=imu.ay
         )
         model = self.estimator.model
-        context = model.prepare(measurement)
         last = self._last_filter_stamp
-        if last is None or t - last >= self.config.estimator_period * (1.0 - PERIOD_TOLERANCE):
+        filter_due = last is None or t - last >= self.config.estimator_period * (1.0 - PERIOD_TOLERANCE)
+        context = model.prepare(measurement, for_filter=filter_due)
+        if filter_due:
             self._pending = (t, measurement, context)
         fx, fy = model.wheel_forces(self.estimator.mu, context)
         forces = WheelForces(t, fx, fy, context.fz, context.slips.kappa, context.slips.alpha)
-        if not all(np.all(np.isfinite(a)) for a in (fx, fy, context.fz, forces.kappa, forces.alpha)):
+        if not np.isfinite((fx, fy, context.fz, forces.kappa, forces.alpha)).all():
             return self._withhold("the tyre model gave a non-finite force", NON_FINITE_FORCE, reset)
         self.forces_published += 1
         return StepResult(forces=forces, reset=reset)
