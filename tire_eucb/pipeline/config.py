@@ -28,6 +28,9 @@ DEFAULT_TIRE = "config/tires/mf61_eucb.yaml"
 TOPICS = ("joint_states", "odom", "imu")
 """The subscribed inputs, by their default topic names."""
 
+VEHICLE_FIELDS = tuple(f.name for f in fields(VehicleParameters) if f.name not in ("description", "source"))
+"""The vehicle's values that are node parameters, ``vehicle.<name>``."""
+
 
 @dataclass(frozen=True)
 class InputLimits:
@@ -82,6 +85,11 @@ class PipelineConfig:
         return FORCE_MODELS[self.force_model_name]
 
 
+def vehicle_parameters(vehicle: VehicleParameters) -> dict[str, object]:
+    """The node's ``vehicle.*`` parameters of ``vehicle``, what :func:`pipeline_config` reads back."""
+    return {f"vehicle.{name}": getattr(vehicle, name) for name in VEHICLE_FIELDS}
+
+
 def pipeline_config(values: Mapping[str, Any], source: str = "parameters") -> PipelineConfig:
     """Build and validate the configuration.
 
@@ -103,9 +111,8 @@ def pipeline_config(values: Mapping[str, Any], source: str = "parameters") -> Pi
         or an inconsistent combination (``mu_max <= mu_min``); the message names it.
     """
     v = check_values(values, source)
-    vehicle_keys = [f.name for f in fields(VehicleParameters) if f.name not in ("description", "source")]
     try:
-        vehicle = VehicleParameters(**{k: v[f"vehicle.{k}"] for k in vehicle_keys}, source=source)
+        vehicle = VehicleParameters(**{k: v[f"vehicle.{k}"] for k in VEHICLE_FIELDS}, source=source)
     except VehicleFileError as err:
         raise ParameterError(str(err).replace("key '", "parameter 'vehicle.")) from None
     tire_file = Path(str(v["tire_file"])) if v["tire_file"] else shipped_file(DEFAULT_TIRE)

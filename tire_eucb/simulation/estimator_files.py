@@ -35,6 +35,7 @@ from tire_eucb.identification.eucb_fit import fit_eucb
 from tire_eucb.identification.measurements import Measurements
 from tire_eucb.models.brush_tire import BrushTire, write_brush_tire
 from tire_eucb.models.magic_formula import MagicFormulaTire, mf_pure_fx, mf_pure_fy
+from tire_eucb.pipeline.config import vehicle_parameters
 from tire_eucb.pipeline.parameters import write_params_file
 from tire_eucb.vehicle.loads import static_loads
 from tire_eucb.vehicle.parameters import VehicleParameters
@@ -128,15 +129,6 @@ def write_vehicle_file(vehicle: VehicleParameters, path: str | Path) -> None:
     """Write ``vehicle`` as a vehicle YAML that :func:`tire_eucb.vehicle.parameters.load_vehicle` reads back."""
     values = {f.name: getattr(vehicle, f.name) for f in fields(vehicle) if f.name != "source"}
     Path(path).write_text(yaml.safe_dump(values, sort_keys=False), encoding="utf-8")
-
-
-def vehicle_parameters(vehicle: VehicleParameters) -> dict[str, object]:
-    """The node's ``vehicle.*`` parameters of ``vehicle``."""
-    return {
-        f"vehicle.{f.name}": getattr(vehicle, f.name)
-        for f in fields(vehicle)
-        if f.name not in ("description", "source")
-    }
 
 
 def write_estimator_files(folder: str | Path, vehicle: VehicleParameters, tire: MagicFormulaTire) -> BrushTire:

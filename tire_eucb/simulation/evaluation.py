@@ -32,9 +32,9 @@ import numpy as np
 from numpy.typing import NDArray
 
 from tire_eucb.models.brush_tire import write_brush_tire
-from tire_eucb.pipeline.config import pipeline_config
+from tire_eucb.pipeline.config import pipeline_config, vehicle_parameters
 from tire_eucb.pipeline.pipeline import Pipeline
-from tire_eucb.simulation.estimator_files import estimator_vehicle, vehicle_parameters
+from tire_eucb.simulation.estimator_files import estimator_vehicle
 from tire_eucb.simulation.run import SimulationResult
 
 FloatArray = NDArray[np.float64]
