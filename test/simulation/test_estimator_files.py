@@ -1,9 +1,10 @@
 """The estimator's files: the shipped identified tyre and the free-rolling radius."""
 
-from dataclasses import fields
+from dataclasses import fields, replace
 
 import numpy as np
 import pytest
+from scipy.optimize import brentq
 
 from tire_eucb.models.brush_tire import load_brush_tire
 from tire_eucb.models.eucb import eucb
@@ -39,12 +40,42 @@ def test_free_rolling_radius_gives_zero_force_at_zero_measured_slip():
     assert known.mass == car.mass
 
 
+def _lateral_friction_reading(tire, eucb_tire, fz, utilisation):
+    """The mu_y (over the file's) at which EUCB gives the Magic Formula's F_y at ``utilisation`` of its peak."""
+    alpha = np.linspace(1e-4, 0.3, 3000)
+    truth = np.abs(mf_pure_fy(tire, alpha, fz, vx=20.0))
+    peak = int(np.argmax(truth))
+    i = int(np.searchsorted(truth[: peak + 1] / truth[peak], utilisation))
+
+    def excess(mu):
+        return abs(float(eucb(replace(eucb_tire, mu_y=mu), 0.0, alpha[i], fz, 20.0)[1])) - truth[i]
+
+    return brentq(excess, 0.05, 5.0) / eucb_tire.mu_y
+
+
+def test_identified_lateral_friction_reading_is_close_in_the_observable_band():
+    """The documented match: the friction read from a pure-slip point is within -12..+9 % for utilisation 0.4-1,
+    and within 5 % at 0.4 for the loads of a cornering car's loaded wheels (0.7-1.3), where the force fit
+    alone (stage 1) reads 8-13 % low: the refit is what this checks."""
+    tire, car = default_tire(), default_vehicle()
+    fz0 = nominal_load(car)
+    eucb_tire = identify_eucb(tire, fz0)
+    band = [
+        _lateral_friction_reading(tire, eucb_tire, factor * fz0, u)
+        for factor in (0.4, 0.7, 1.0, 1.3)
+        for u in (0.4, 0.5, 0.7, 0.9, 0.99)
+    ]
+    assert min(band) > 0.87 and max(band) < 1.10
+    low_end = [_lateral_friction_reading(tire, eucb_tire, factor * fz0, 0.4) for factor in (0.7, 1.0, 1.3)]
+    np.testing.assert_allclose(low_end, 1.0, atol=0.05)
+
+
 def test_identified_lateral_force_follows_the_magic_formula_below_the_peak():
-    """The documented match: EUCB F_y within 3 % of the Magic Formula's for alpha in 0.02-0.12 rad at 3 loads."""
+    """The documented force match: EUCB F_y within 4 % of the Magic Formula's for alpha 0.02-0.08 rad, 8 % to 0.15."""
     tire, car = default_tire(), default_vehicle()
     eucb_tire = identify_eucb(tire, nominal_load(car))
-    alpha = np.linspace(0.02, 0.12, 11)
-    for fz in (2500.0, 3700.0, 5000.0):
-        truth = mf_pure_fy(tire, alpha, fz, vx=20.0)
-        model = eucb(eucb_tire, 0.0, alpha, fz, 20.0)[1]
-        np.testing.assert_allclose(model, truth, rtol=0.03)
+    for alpha, tolerance in ((np.linspace(0.02, 0.08, 7), 0.04), (np.linspace(0.08, 0.15, 8), 0.08)):
+        for fz in (2500.0, 3700.0, 5000.0):
+            truth = mf_pure_fy(tire, alpha, fz, vx=20.0)
+            model = eucb(eucb_tire, 0.0, alpha, fz, 20.0)[1]
+            np.testing.assert_allclose(model, truth, rtol=tolerance)

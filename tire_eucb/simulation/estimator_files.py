@@ -1,24 +1,46 @@
 """The estimator's files matching a simulation: vehicle YAML, EUCB tyre YAML, node parameters.
 
-The EUCB tyre is identified from the true tyre's pure-slip curves with the
-package's own fit (:func:`tire_eucb.identification.eucb_fit.fit_eucb`, as
-``tire-eucb fit`` does): noise-free Magic Formula F_x(kappa) at alpha = 0 and
-F_y(alpha) at kappa = 0 (:func:`mf_pure_fx`, :func:`mf_pure_fy`) at five loads
-0.4-1.6 times the vehicle's mean static wheel load (what the car's wheels see from
-hard braking to hard cornering), kappa and alpha up to 0.12 (about the peaks), at
-20 m/s, with the lateral offsets (ply-steer, conicity). The nominal load of the result
-is the mean static wheel load ``m g / 4``, so the file's mu_x, mu_y are the friction at
-the load the car puts on a wheel. Deterministic (no noise, fixed starting values).
+The EUCB tyre is identified from the true tyre's pure-slip curves in two stages.
 
-Why up to the peaks: an estimator lives below them (utilisation 0.3-0.9), where a
-force error of a few percent reads as a friction error of tens of percent; past the
-peak EUCB is flat and the Magic Formula falls, and fitting that part (to 0.3 and
-0.25 rad) costs 5-10 % of force below the peak. With this range the EUCB forces of the
-shipped MF 6.1 tyre are within -2..+2 % of the Magic Formula's for alpha in 0.02-0.15 rad
-and -10..+1 % for kappa in 0.005-0.15 (the Magic Formula's F_x stays linear longer than
-any brush curve); the identified mu_x, mu_y are about 0.9 and 0.98 of its peak values
-at that load. That is why the simulator's truth is expressed in the EUCB friction
-(:mod:`.truth_tire`).
+1. The package's own fit (:func:`tire_eucb.identification.eucb_fit.fit_eucb`, as
+   ``tire-eucb fit`` does): noise-free Magic Formula F_x(kappa) at alpha = 0 and
+   F_y(alpha) at kappa = 0 (:func:`mf_pure_fx`, :func:`mf_pure_fy`) at five loads
+   0.4-1.6 times the vehicle's mean static wheel load (what the car's wheels see from
+   hard braking to hard cornering), kappa and alpha up to 0.12 (about the peaks), at
+   20 m/s, with the lateral offsets (ply-steer, conicity). The nominal load of the result
+   is the mean static wheel load ``m g / 4``, so the file's mu_x, mu_y are the friction at
+   the load the car puts on a wheel. Past the peak EUCB is flat and the Magic Formula
+   falls; fitting that part costs 5-10 % of force below the peak.
+2. The lateral parameters (k_y, its load exponent, mu_y, its load sensitivity) refitted for
+   friction estimation (:func:`refit_lateral_for_friction`): the force error the filter
+   reads as friction, not the force error itself, is minimised over the band where
+   friction is observable.
+
+Why the second stage. A parabolic brush cannot follow the Magic Formula's shape: the
+force fit leaves EUCB 5-7 % above the Magic Formula's F_y at utilisation 0.2-0.4 and
+about 1 % below it at 0.6-0.8. A filter holding the curve reads a force ratio error
+``r - 1`` as a friction error ``(r - 1) / e``, ``e = (mu / F) dF/dmu`` the friction
+elasticity of the force, which is small below the peak (parabolic brush: 0.12 at
+u = 0.3, 0.22 at 0.5, 0.62 at 0.9): 4 % of force at u = 0.3 is a third of mu. The refit
+weights each residual by ``1 / (e F)``, so that its square is that friction error's, on
+points spaced evenly in utilisation from :data:`FRICTION_BAND` to the peak. ``e`` is
+the Magic Formula's own, from the similarity method (:mod:`.truth_tire`):
+``F(s; lambda) = lambda F(s / lambda; 1)`` gives ``e = 1 - s F'(s) / F(s)`` at
+lambda = 1, a property of the measured curve, not of the model being fitted. The
+longitudinal channel keeps the force fit: its friction-equivalent refit was measured
+worse (``mu_step`` and ``brake_low_mu``: the Magic Formula's K_x grows as F_z^1.17,
+steeper than the brush's power law may, so the refit trades load against utilisation).
+
+With the refit, the friction a filter reads from a pure-slip point of the shipped MF 6.1
+tyre is within -12..+9 % of the truth for utilisation 0.4-1 of the peak at loads 0.4-1.3
+(the force fit's: -18..+5 %); below 0.4 it reads low (the filter is frozen there,
+:mod:`tire_eucb.estimation.excitation`). In force, EUCB F_y is then within -2..+4 % of the
+Magic Formula's for alpha 0.02-0.08 rad and up to 8 % above it at the peak: there e ~ 1 and
+8 % of force is about 6 % of friction, whereas 1-2 % of force at u = 0.4 was 8-13 %. The
+identified mu_x, mu_y are about 0.9 and 1.08 of the Magic Formula's peak values at the
+nominal load. That is why the simulator's
+truth is expressed in the EUCB friction (:mod:`.truth_tire`). Deterministic (no noise,
+fixed starting values).
 """
 
 from __future__ import annotations
@@ -29,11 +51,13 @@ from pathlib import Path
 
 import numpy as np
 import yaml
-from scipy.optimize import brentq
+from numpy.typing import NDArray
+from scipy.optimize import brentq, least_squares
 
 from tire_eucb.identification.eucb_fit import fit_eucb
 from tire_eucb.identification.measurements import Measurements
 from tire_eucb.models.brush_tire import BrushTire, write_brush_tire
+from tire_eucb.models.eucb import eucb
 from tire_eucb.models.magic_formula import MagicFormulaTire, mf_pure_fx, mf_pure_fy
 from tire_eucb.pipeline.parameters import write_params_file
 from tire_eucb.vehicle.loads import static_loads
@@ -50,6 +74,21 @@ SPEED = 20.0
 """Wheel-centre speed of the curves [m/s]."""
 POINTS = 61
 """Points per curve."""
+FRICTION_BAND = 0.4
+"""Lowest utilisation of the lateral refit, as a share of the Magic Formula's peak at the load [-].
+
+Where the loaded wheels of a car that excites the filter run (the vehicle's mean
+utilisation is then about the excitation threshold's 0.3, :mod:`tire_eucb.estimation.excitation`,
+and the outer wheels carry most of the force and the information). Lower, the refit
+chases friction-equivalent errors where ``e`` < 0.15 and bends the curve off the peak
+region: measured, from 0.3 the filter's reading of the double lane change is 17 % high;
+0.4 and 0.45 give 1.0-1.04 and 0.131 / 0.081 RMSE (seeds 0, 1), 0.5 0.152 / 0.102."""
+REFIT_GRID = 3000
+"""Slip points of each curve from which the refit's points are picked [-]."""
+REFIT_POINTS = 200
+"""Points of the refit per curve, evenly spaced in utilisation [-]."""
+REFIT_SLIP = 0.3
+"""Largest |alpha| searched for the Magic Formula's peak [rad]."""
 
 
 def nominal_load(vehicle: VehicleParameters) -> float:
@@ -59,7 +98,7 @@ def nominal_load(vehicle: VehicleParameters) -> float:
 
 @lru_cache(maxsize=8)
 def identify_eucb(tire: MagicFormulaTire, fz_nominal: float) -> BrushTire:
-    """EUCB tyre fitted to the pure-slip curves of ``tire`` up to their peaks (module docstring).
+    """EUCB tyre fitted to the pure-slip curves of ``tire`` up to their peaks, lateral refitted (module docstring).
 
     Parameters
     ----------
@@ -86,7 +125,57 @@ def identify_eucb(tire: MagicFormulaTire, fz_nominal: float) -> BrushTire:
     lateral = Measurements(fz, zero, alpha_all, zero, speed, no_pressure, zero, fy)
     fit = fit_eucb(longitudinal, lateral, offsets=True, fz_nominal=fz_nominal)
     description = f"EUCB identified from the pure-slip curves of {Path(tire.source).name}"
-    return replace(fit.tire, description=description, source="<identified>")
+    refit = refit_lateral_for_friction(tire, fit.tire)
+    return replace(refit, description=description, source="<identified>")
+
+
+def refit_lateral_for_friction(tire: MagicFormulaTire, start: BrushTire) -> BrushTire:
+    """``start`` with k_y, its load exponent, mu_y and its load sensitivity refitted for friction (module docstring).
+
+    Residual of a point ``(F_EUCB - F_MF) / (e |F_MF|)``, the friction error a filter reads
+    from it, ``e = 1 - alpha F_MF'(alpha) / F_MF(alpha)`` (similarity), on
+    :data:`REFIT_POINTS` points per curve evenly spaced in ``|F_MF| / max |F_MF|`` from
+    :data:`FRICTION_BAND` to the peak, both signs of alpha, at the loads of
+    :data:`LOAD_FACTORS`; ``scipy.optimize.least_squares`` (trust-region reflective,
+    plain least squares: the data are noise-free) within the bounds of ``fit_eucb``, from
+    ``start``. The lateral offsets stay those of ``start`` (they are set by small slips).
+
+    Parameters
+    ----------
+    tire : MagicFormulaTire
+        The true tyre, unscaled.
+    start : BrushTire
+        The force fit (:func:`identify_eucb`, stage 1).
+
+    Returns
+    -------
+    BrushTire
+    """
+    alpha, fz, force, weight = [], [], [], []
+    magnitude = np.linspace(1e-4, REFIT_SLIP, REFIT_GRID)
+    targets = np.linspace(FRICTION_BAND, 1.0, REFIT_POINTS)
+    for load in np.array(LOAD_FACTORS) * start.fz_nominal:
+        for sign in (1.0, -1.0):
+            slip = sign * magnitude
+            f = np.abs(mf_pure_fy(tire, slip, load, vx=SPEED))
+            peak = int(np.argmax(f))
+            elasticity = 1.0 - magnitude * np.gradient(f, magnitude) / f
+            pick = np.unique(np.searchsorted(f[: peak + 1] / f[peak], targets).clip(0, peak))
+            alpha.append(slip[pick])
+            fz.append(np.full(pick.size, load))
+            force.append(mf_pure_fy(tire, slip[pick], load, vx=SPEED))
+            weight.append(1.0 / (elasticity[pick] * f[pick]))
+    alpha_all, fz_all, force_all, weight_all = map(np.concatenate, (alpha, fz, force, weight))
+    keys = ("ky", "ky_load_exponent", "mu_y", "mu_y_load_sensitivity")
+    lower, upper = np.array([1e2, 0.0, 0.05, -2.0]), np.array([1e8, 1.0, 5.0, 0.0])
+
+    def residuals(x: NDArray[np.float64]) -> NDArray[np.float64]:
+        trial = replace(start, **{k: float(v) for k, v in zip(keys, x, strict=True)})
+        return (eucb(trial, 0.0, alpha_all, fz_all, SPEED)[1] - force_all) * weight_all
+
+    x0 = np.clip([getattr(start, k) for k in keys], lower, upper)
+    result = least_squares(residuals, x0, bounds=(lower, upper), x_scale="jac", ftol=1e-12, xtol=1e-12, gtol=1e-12)
+    return replace(start, **{k: float(v) for k, v in zip(keys, result.x, strict=True)})
 
 
 def free_rolling_slip(tire: MagicFormulaTire, fz: float) -> float:
@@ -118,7 +207,8 @@ def tire_header(tire: MagicFormulaTire, vehicle: VehicleParameters) -> str:
         f"EUCB tyre identified from {Path(tire.source).name} by tire_eucb.simulation.estimator_files:\n"
         f"fit_eucb on noise-free Magic Formula pure-slip curves at loads {', '.join(map(str, LOAD_FACTORS))} x "
         f"{nominal_load(vehicle):.1f} N,\n"
-        f"|kappa| <= {KAPPA_RANGE}, |alpha| <= {ALPHA_RANGE} rad, {SPEED} m/s, with the lateral offsets.\n"
+        f"|kappa| <= {KAPPA_RANGE}, |alpha| <= {ALPHA_RANGE} rad, {SPEED} m/s, with the lateral offsets;\n"
+        f"lateral refitted on friction-equivalent residuals, utilisation {FRICTION_BAND} to the peak.\n"
         f"Vehicle: {vehicle.description or vehicle.source}. Regenerate rather than edit\n"
         "(the shipped file: tire_eucb.simulation.run.regenerate_shipped_tire())."
     )
