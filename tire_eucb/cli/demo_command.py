@@ -1,5 +1,9 @@
 """``tire-eucb demo``: simulate the ``mu_step`` drive, replay it, print the score and where the report is.
 
+Two scores: the replay's own (:mod:`tire_eucb.replay.scoring`, what any simulated bag gets from
+``tire-eucb replay``), and the benchmark's (:mod:`tire_eucb.simulation.evaluation`, from the run's
+full truth; the definitions of the README's accuracy table) of the same estimates.
+
 Everything goes into one folder, ``./tire_eucb_demo/`` by default, replaced on each
 run: ``bag/`` (the simulated bag with its ``params.yaml``, ``tire.yaml``,
 ``vehicle.yaml``) and ``replay/`` (the replay's outputs).
@@ -8,14 +12,19 @@ run: ``bag/`` (the simulated bag with its ``params.yaml``, ``tire.yaml``,
 from __future__ import annotations
 
 import argparse
+import math
 import shutil
 from pathlib import Path
 
+import numpy as np
+
 from tire_eucb.bag.simulation_bag import write_simulation_bag
 from tire_eucb.errors import UsageError
+from tire_eucb.replay.outputs import FRICTION_CSV
 from tire_eucb.replay.run import REPORT_PNG, SUMMARY_TXT, replay_bag
 from tire_eucb.replay.summary import score_lines
 from tire_eucb.simulation.estimator_files import write_estimator_files
+from tire_eucb.simulation.evaluation import EXCITED_UTILISATION, SETTLE_BAND, EstimateSeries, Score, score
 from tire_eucb.simulation.run import simulate
 from tire_eucb.simulation.scenarios import SCENARIOS
 
@@ -59,5 +68,25 @@ def run(args: argparse.Namespace) -> int:
     print(f"estimate at the end:{final.removeprefix('  final')}")
     if outcome.score is not None:
         print("\n".join(score_lines(outcome.score, outcome.t0)))
+    print(benchmark_line(score(result, replayed_estimate(replay / FRICTION_CSV, result.epoch))))
     print(f"report: {replay / REPORT_PNG}; summary: {replay / SUMMARY_TXT}")
     return 0
+
+
+def replayed_estimate(friction_csv: Path, epoch: float) -> EstimateSeries:
+    """The replay's friction estimates (its ``friction.csv``), times since the run's start."""
+    t, mu_x, mu_y = np.loadtxt(friction_csv, delimiter=",", skiprows=1, usecols=(0, 1, 2), ndmin=2).T
+    return EstimateSeries(t - epoch, mu_x, mu_y)
+
+
+def benchmark_line(s: Score) -> str:
+    """The run scored as ``bench/estimation.py`` scores it (the README's table)."""
+    line = (
+        f"benchmark score (samples with true utilisation >= {EXCITED_UTILISATION:g}, band +-{SETTLE_BAND:g}): "
+        f"RMSE {s.rmse:.3f} (mu_x {s.rmse_x:.3f}, mu_y {s.rmse_y:.3f}), settle {_seconds(s.settle)}"
+    )
+    return line if math.isnan(s.settle_after_step) else f"{line}, after the step {_seconds(s.settle_after_step)}"
+
+
+def _seconds(t: float) -> str:
+    return f"{t:.2f} s" if math.isfinite(t) else "never"
