@@ -25,7 +25,11 @@ def test_friction_converges_on_a_simulated_bag_played_live(start_node, probe, tm
     assert simulate.returncode == 0, simulate.stderr
     epoch = float(yaml.safe_load((bag / "simulation.yaml").read_text())["epoch"])
     # the simulator's own parameter file: its vehicle, and the EUCB tyre identified from its true tyre
-    node = start_node(params=bag / "params.yaml", ros_args=["-p", "use_sim_time:=true"])
+    # reliable with a deep queue: on a busy machine a best-effort queue of 10 would lose messages
+    node = start_node(
+        params=bag / "params.yaml",
+        ros_args=["-p", "use_sim_time:=true", "-p", "qos.reliable:=true", "-p", "qos.depth:=1000"],
+    )
     probe.wait_for_node(warm_up=False)
     play = _tire_eucb(
         "play", str(bag), "--rate", "2", "--topics", "/joint_states", "/odom", "/imu", "--wait-for-subscribers", "20",
