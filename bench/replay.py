@@ -9,6 +9,8 @@ run on the same bag:
 - ``raw``: rosbags read plus ``deserialize_cdr`` of every message, nothing else;
 - ``replay``: :func:`tire_eucb.replay.run.replay_bag` (read, pipeline with the UKF at
   100 Hz, results.mcap, CSVs, summary and report);
+- ``replay`` with the filter at 1 Hz instead of 100 Hz: the rest of the replay (reading, forces,
+  writing, report), so that the filter's share is the difference;
 - where the replay's time goes (cProfile, cumulative shares);
 - peak RSS of a replay of the long bag, in a child process (``ru_maxrss``).
 
@@ -144,7 +146,8 @@ def replay(quick: bool, emit: Emit = emit) -> None:
     with tempfile.TemporaryDirectory(prefix="tire_eucb_bench_") as tmp:
         folder = Path(tmp)
         params = folder / "params.yaml"
-        write_params_file(params, {"tire_file": str(shipped_file("config/tires/paper_sim.yaml"))})
+        defaults = {"tire_file": str(shipped_file("config/tires/paper_sim.yaml"))}
+        write_params_file(params, defaults)
         bag = folder / "drive"
         write_drive_bag(bag, rate_seconds)
         n, raw = raw_read_seconds(bag)
@@ -154,6 +157,10 @@ def replay(quick: bool, emit: Emit = emit) -> None:
         emit("raw_read_deserialise_real_time_factor", round(rate_seconds / raw, 1), "x real time")
         emit("replay_real_time_factor", round(rate_seconds / wall, 1), "x real time (goal >= 50)")
         emit("replay_over_raw_read_ratio", round(raw / wall, 3), "replay speed / raw read speed")
+        slow_filter = folder / "params_filter_1hz.yaml"
+        write_params_file(slow_filter, {**defaults, "estimator.rate": 1.0})
+        wall_1hz = replay_seconds(bag, folder / "out_1hz", slow_filter)
+        emit("replay_real_time_factor_filter_1hz", round(rate_seconds / wall_1hz, 1), "x real time (UKF at 1 Hz)")
         for name, share in profile_shares(bag, folder / "profile", params).items():
             emit(f"replay_time_share_{name}", round(100 * share, 1), "% of the replay (cProfile, cumulative)")
         long_bag = folder / "long"
