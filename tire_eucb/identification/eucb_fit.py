@@ -59,7 +59,8 @@ _STIFFNESS_BOUNDS = (1e2, 1e8)
 _FRICTION_BOUNDS = (0.05, 5.0)
 
 
-def _channel_parameters(axis: str, dynamic: bool, offsets: bool) -> list[Parameter]:
+def channel_parameters(axis: str, dynamic: bool, offsets: bool) -> list[Parameter]:
+    """The fitted parameters of one channel (``axis`` ``x`` or ``y``), in fit order, with their bounds."""
     k = "kx" if axis == "x" else "ky"
     names = [
         Parameter(k, *_STIFFNESS_BOUNDS),
@@ -201,7 +202,7 @@ def _fit_channel(
     slip = points.kappa if axis == "x" else points.alpha
     force = points.fx if axis == "x" else points.fy
     fz, vx = points.fz, points.vx
-    parameters = _channel_parameters(axis, dynamic, offsets)
+    parameters = channel_parameters(axis, dynamic, offsets)
     start = _start_values(axis, slip, fz, force, base.fz_nominal, dynamic)
     if dynamic:
         start[f"mu_{axis}/mu_s{axis}"] = start[f"mu_{axis}"] / start[f"mu_s{axis}"]

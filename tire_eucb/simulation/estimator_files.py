@@ -54,7 +54,7 @@ import yaml
 from numpy.typing import NDArray
 from scipy.optimize import brentq, least_squares
 
-from tire_eucb.identification.eucb_fit import fit_eucb
+from tire_eucb.identification.eucb_fit import channel_parameters, fit_eucb
 from tire_eucb.identification.measurements import Measurements
 from tire_eucb.models.brush_tire import BrushTire, write_brush_tire
 from tire_eucb.models.eucb import eucb
@@ -158,17 +158,19 @@ def refit_lateral_for_friction(tire: MagicFormulaTire, start: BrushTire) -> Brus
     for load in np.array(LOAD_FACTORS) * start.fz_nominal:
         for sign in (1.0, -1.0):
             slip = sign * magnitude
-            f = np.abs(mf_pure_fy(tire, slip, load, vx=SPEED))
+            signed = mf_pure_fy(tire, slip, load, vx=SPEED)
+            f = np.abs(signed)
             peak = int(np.argmax(f))
             elasticity = 1.0 - magnitude * np.gradient(f, magnitude) / f
             pick = np.unique(np.searchsorted(f[: peak + 1] / f[peak], targets).clip(0, peak))
             alpha.append(slip[pick])
             fz.append(np.full(pick.size, load))
-            force.append(mf_pure_fy(tire, slip[pick], load, vx=SPEED))
+            force.append(signed[pick])
             weight.append(1.0 / (elasticity[pick] * f[pick]))
     alpha_all, fz_all, force_all, weight_all = map(np.concatenate, (alpha, fz, force, weight))
-    keys = ("ky", "ky_load_exponent", "mu_y", "mu_y_load_sensitivity")
-    lower, upper = np.array([1e2, 0.0, 0.05, -2.0]), np.array([1e8, 1.0, 5.0, 0.0])
+    parameters = channel_parameters("y", dynamic=False, offsets=False)
+    keys = [p.key for p in parameters]
+    lower, upper = np.array([p.lower for p in parameters]), np.array([p.upper for p in parameters])
 
     def residuals(x: NDArray[np.float64]) -> NDArray[np.float64]:
         trial = replace(start, **{k: float(v) for k, v in zip(keys, x, strict=True)})
