@@ -34,7 +34,9 @@ def test_round_trip_in_timestamp_order(tmp_path):
         bag.write("/tire_forces/fl", WRENCH_STAMPED, stamp_ns(T0 + 0.005),
                   wrench_stamped(T0 + 0.005, (1.0, -2.0, 3000.0), frame_id="wheel_fl"))  # fmt: skip
         status = diagnostic_status(1, "tire_eucb: inputs", "imu stale", {"imu_age": "0.3"})
-        bag.write("/diagnostics", DIAGNOSTIC_ARRAY, stamp_ns(T0 + 0.02), diagnostic_array(T0 + 0.02, [status]))
+        bag.write(
+            "/diagnostics", DIAGNOSTIC_ARRAY, stamp_ns(T0 + 0.02), diagnostic_array(stamp_ns(T0 + 0.02), [status])
+        )
     messages = _read(path)
     assert [m[0] for m in messages] == ["/friction", "/tire_forces/fl", "/friction", "/friction", "/diagnostics"]
     stamps = [m[2] for m in messages]

@@ -3,7 +3,8 @@
 The types come from rosbags' Jazzy typestore (:data:`TYPESTORE`), so no ROS install
 is needed. Stamps are float seconds here and split into ``sec``/``nanosec`` by
 :func:`header` (rounded to the nanosecond); :func:`stamp_ns` gives the same instant as
-the int nanoseconds a bag's timestamps are. Covariances the simulator does not
+the int nanoseconds a bag's timestamps are (:func:`header_at_ns` and :func:`diagnostic_array`
+take those, for outputs stamped exactly as their inputs). Covariances the simulator does not
 know are zero-filled, with ``orientation_covariance[0] = -1`` on the IMU (REP-145:
 no orientation estimate).
 """
@@ -43,8 +44,13 @@ def stamp_ns(stamp: float) -> int:
 
 def header(stamp: float, frame_id: str = "") -> object:
     """``std_msgs/Header`` at ``stamp`` [s]."""
-    ns = stamp_ns(stamp)
-    return _Header(stamp=_Time(sec=ns // 1_000_000_000, nanosec=ns % 1_000_000_000), frame_id=frame_id)
+    return header_at_ns(stamp_ns(stamp), frame_id)
+
+
+def header_at_ns(stamp_ns: int, frame_id: str = "") -> object:
+    """``std_msgs/Header`` at ``stamp_ns`` [ns], exactly."""
+    sec, nanosec = divmod(stamp_ns, 1_000_000_000)
+    return _Header(stamp=_Time(sec=sec, nanosec=nanosec), frame_id=frame_id)
 
 
 def header_seconds(msg_header: object) -> float:
@@ -131,19 +137,27 @@ def wrench_stamped(
 
 
 def diagnostic_status(
-    level: int, name: str, message: str, values: Mapping[str, str] | None = None, hardware_id: str = ""
+    level: int,
+    name: str,
+    message: str,
+    values: Mapping[str, str] | Iterable[tuple[str, str]] = (),
+    hardware_id: str = "",
 ) -> object:
-    """``diagnostic_msgs/DiagnosticStatus``; ``level`` 0 OK, 1 WARN, 2 ERROR, 3 STALE (the ``byte`` field)."""
+    """``diagnostic_msgs/DiagnosticStatus``; ``level`` 0 OK, 1 WARN, 2 ERROR, 3 STALE (the ``byte`` field).
+
+    ``values``: the key-value pairs, a mapping or pairs in order.
+    """
     key_value = _T["diagnostic_msgs/msg/KeyValue"]
+    pairs = values.items() if isinstance(values, Mapping) else values
     return _T["diagnostic_msgs/msg/DiagnosticStatus"](
         level=int(level),
         name=name,
         message=message,
         hardware_id=hardware_id,
-        values=[key_value(key=str(k), value=str(v)) for k, v in (values or {}).items()],
+        values=[key_value(key=str(k), value=str(v)) for k, v in pairs],
     )
 
 
-def diagnostic_array(stamp: float, statuses: Iterable[object]) -> object:
-    """``diagnostic_msgs/DiagnosticArray`` of :func:`diagnostic_status` entries."""
-    return _T[DIAGNOSTIC_ARRAY](header=header(stamp), status=list(statuses))
+def diagnostic_array(stamp_ns: int, statuses: Iterable[object]) -> object:
+    """``diagnostic_msgs/DiagnosticArray`` at ``stamp_ns`` [ns] of :func:`diagnostic_status` entries."""
+    return _T[DIAGNOSTIC_ARRAY](header=header_at_ns(stamp_ns), status=list(statuses))

@@ -36,7 +36,15 @@ from rosbags.rosbag2 import Reader
 from rosbags.rosbag2.errors import ReaderError
 from rosbags.rosbag2.storage_mcap import McapReader
 
-from tire_eucb.bag.messages import TYPESTORE, header_seconds
+from tire_eucb.bag.messages import (
+    IMU,
+    JOINT_STATE,
+    ODOMETRY,
+    TYPESTORE,
+    VECTOR3_STAMPED,
+    WRENCH_STAMPED,
+    header_seconds,
+)
 from tire_eucb.errors import BagError, UsageError
 from tire_eucb.pipeline.inputs import ImuInput, JointStateInput, OdometryInput
 from tire_eucb.vehicle.wheels import WHEEL_NAMES
@@ -56,11 +64,11 @@ DEFAULT_TOPICS: dict[str, str] = {
 """Bag topic of each role; ``--topic ROLE=NAME`` changes one."""
 
 EXPECTED_TYPES: dict[str, str] = {
-    "joint_states": "sensor_msgs/msg/JointState",
-    "odom": "nav_msgs/msg/Odometry",
-    "imu": "sensor_msgs/msg/Imu",
-    "truth_friction": "geometry_msgs/msg/Vector3Stamped",
-    **{f"truth_forces_{w}": "geometry_msgs/msg/WrenchStamped" for w in WHEEL_NAMES},
+    "joint_states": JOINT_STATE,
+    "odom": ODOMETRY,
+    "imu": IMU,
+    "truth_friction": VECTOR3_STAMPED,
+    **{f"truth_forces_{w}": WRENCH_STAMPED for w in WHEEL_NAMES},
 }
 """Message type each role must have."""
 

@@ -32,11 +32,17 @@ import shutil
 import struct
 from functools import lru_cache
 from pathlib import Path
-from typing import Any
 
 from rosbags.rosbag2 import StoragePlugin, Writer
 
-from tire_eucb.bag.messages import TYPESTORE
+from tire_eucb.bag.messages import (
+    DIAGNOSTIC_ARRAY,
+    TYPESTORE,
+    VECTOR3_STAMPED,
+    WRENCH_STAMPED,
+    diagnostic_array,
+    diagnostic_status,
+)
 from tire_eucb.estimation.report import EstimateReport
 from tire_eucb.pipeline.diagnostics import DiagnosticRecord
 from tire_eucb.pipeline.pipeline import WheelForces
@@ -58,13 +64,6 @@ FRICTION_HEADER = [
     "time", "mu_x", "mu_y", "std_mu_x", "std_mu_y", "excitation_x", "excitation_y", "updated", "frozen",
 ]  # fmt: skip
 
-_T = TYPESTORE.types
-_HEADER = _T["std_msgs/msg/Header"]
-_TIME = _T["builtin_interfaces/msg/Time"]
-_DIAGNOSTIC_ARRAY = _T["diagnostic_msgs/msg/DiagnosticArray"]
-_DIAGNOSTIC_STATUS = _T["diagnostic_msgs/msg/DiagnosticStatus"]
-_KEY_VALUE = _T["diagnostic_msgs/msg/KeyValue"]
-
 _CDR_LE = b"\x00\x01\x00\x00"
 """CDR encapsulation header: plain CDR, little endian."""
 
@@ -77,11 +76,6 @@ def seconds_text(stamp_ns: int) -> str:
     sign = "-" if stamp_ns < 0 else ""
     sec, nsec = divmod(abs(stamp_ns), 1_000_000_000)
     return f"{sign}{sec}.{nsec:09d}"
-
-
-def _header(stamp_ns: int, frame_id: str) -> Any:
-    sec, nsec = divmod(stamp_ns, 1_000_000_000)
-    return _HEADER(stamp=_TIME(sec=sec, nanosec=nsec), frame_id=frame_id)
 
 
 def cdr_stamped(stamp_ns: int, frame_id: bytes, values: tuple[float, ...]) -> bytes:
@@ -137,9 +131,9 @@ class ReplayOutputs:
         self.writer = Writer(self.partial / "results", version=9, storage_plugin=StoragePlugin.MCAP)
         self.writer.open()
         add = self.writer.add_connection
-        self.force_conns = [add(t, "geometry_msgs/msg/WrenchStamped", typestore=TYPESTORE) for t in FORCE_TOPICS]
-        self.friction_conn = add(FRICTION_TOPIC, "geometry_msgs/msg/Vector3Stamped", typestore=TYPESTORE)
-        self.diag_conn = add(DIAGNOSTICS_TOPIC, "diagnostic_msgs/msg/DiagnosticArray", typestore=TYPESTORE)
+        self.force_conns = [add(t, WRENCH_STAMPED, typestore=TYPESTORE) for t in FORCE_TOPICS]
+        self.friction_conn = add(FRICTION_TOPIC, VECTOR3_STAMPED, typestore=TYPESTORE)
+        self.diag_conn = add(DIAGNOSTICS_TOPIC, DIAGNOSTIC_ARRAY, typestore=TYPESTORE)
         self._frames = [frame.encode() for frame in wheel_frames]
         self.body_frame = ""
         """``frame_id`` of ``/friction``: the latest accepted odometry's ``child_frame_id``, as the node does."""
@@ -173,20 +167,10 @@ class ReplayOutputs:
 
     def write_diagnostics(self, records: list[DiagnosticRecord], stamp_ns: int, log_time: int) -> None:
         """One ``/diagnostics`` message."""
-        msg = _DIAGNOSTIC_ARRAY(
-            header=_header(stamp_ns, ""),
-            status=[
-                _DIAGNOSTIC_STATUS(
-                    level=int(r.level),
-                    name=r.name,
-                    message=r.message,
-                    hardware_id=r.hardware_id,
-                    values=[_KEY_VALUE(key=k, value=v) for k, v in r.values],
-                )
-                for r in records
-            ],
+        msg = diagnostic_array(
+            stamp_ns, [diagnostic_status(r.level, r.name, r.message, r.values, r.hardware_id) for r in records]
         )
-        self.writer.write(self.diag_conn, log_time, TYPESTORE.serialize_cdr(msg, _DIAGNOSTIC_ARRAY.__msgtype__))
+        self.writer.write(self.diag_conn, log_time, TYPESTORE.serialize_cdr(msg, DIAGNOSTIC_ARRAY))
 
     def path(self, name: str) -> Path:
         """Where a further output file (report, summary) is written before :meth:`finish`."""
