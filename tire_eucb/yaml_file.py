@@ -1,14 +1,21 @@
-"""Reading the package's YAML files (tyres, vehicles, node parameters) with one-line errors."""
+"""Reading the package's YAML files (tyres, vehicles, node parameters) with one-line errors.
+
+:func:`read_yaml` parses a file; :func:`check_keys` and :func:`description_and_numbers` are the
+checks a tyre file and a vehicle file share (known and required keys, a text description,
+finite numbers), before each checks its own ranges.
+"""
 
 from __future__ import annotations
 
 import re
+from collections.abc import Iterable
 from pathlib import Path
 from typing import Any
 
 import yaml
 
 from tire_eucb.errors import TireEucbError
+from tire_eucb.number_check import require_number
 
 
 class NumberFriendlyLoader(yaml.SafeLoader):
@@ -60,3 +67,45 @@ def read_yaml(path: str | Path, what: str, error: type[TireEucbError]) -> Any:
         mark = getattr(err, "problem_mark", None)
         where = f" line {mark.line + 1}:" if mark is not None else ""
         raise error(f"{path}:{where} not valid YAML ({getattr(err, 'problem', 'syntax error')})") from err
+
+
+def check_keys(
+    data: Any, source: str, kind: str, required: Iterable[str], known: Iterable[str], error: type[TireEucbError]
+) -> None:
+    """Raise ``error`` unless ``data`` is a mapping of ``known`` keys with all the ``required`` ones.
+
+    Parameters
+    ----------
+    data : Any
+        The parsed document.
+    source : str
+        Its name in messages (the file path).
+    kind : str
+        What the keys are, e.g. ``"tyre"``: "expected a mapping of tyre keys".
+    required, known : iterable of str
+        Keys that must be there; all keys allowed (the required ones included).
+    error : type
+        The error class.
+    """
+    if not isinstance(data, dict):
+        raise error(f"{source}: expected a mapping of {kind} keys, got {type(data).__name__}")
+    allowed = set(known)
+    for key in data:
+        if key not in allowed:
+            raise error(f"{source}: unknown key {key!r} (known: {', '.join(sorted(allowed))})")
+    for key in required:
+        if key not in data:
+            raise error(f"{source}: missing required key {key!r}")
+
+
+def description_and_numbers(
+    data: dict[str, Any], source: str, error: type[TireEucbError]
+) -> tuple[str, dict[str, float]]:
+    """The text ``description`` (default empty) and every other key as a finite number, else ``error``."""
+    description = data.get("description", "")
+    if not isinstance(description, str):
+        raise error(f"{source}: key 'description' must be text, got {description!r}")
+    numbers = {k: v for k, v in data.items() if k != "description"}
+    for key, value in numbers.items():
+        require_number(f"{source}: key {key!r}", value, lambda _v: True, "", error)
+    return description, {k: float(v) for k, v in numbers.items()}

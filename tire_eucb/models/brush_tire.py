@@ -48,7 +48,7 @@ from numpy.typing import ArrayLike, NDArray
 from tire_eucb.errors import TireFileError
 from tire_eucb.models.friction import speed_dependent_friction
 from tire_eucb.number_check import require_number
-from tire_eucb.yaml_file import read_yaml
+from tire_eucb.yaml_file import check_keys, description_and_numbers, read_yaml
 
 FloatArray = NDArray[np.float64]
 
@@ -260,29 +260,16 @@ def brush_tire_from_mapping(data: Any, source: str = "<memory>") -> BrushTire:
         On an unknown key, a missing core key, an incomplete dynamic set, a
         non-number or a value out of range; the message names key and source.
     """
-    if not isinstance(data, dict):
-        raise TireFileError(f"{source}: expected a mapping of tyre keys, got {type(data).__name__}")
-    known = set(_CORE_KEYS) | set(_DYNAMIC_KEYS) | set(_OPTIONAL_KEYS)
-    for key in data:
-        if key not in known:
-            raise TireFileError(f"{source}: unknown key {key!r} (known: {', '.join(sorted(known))})")
-    for key in _CORE_KEYS:
-        if key not in data:
-            raise TireFileError(f"{source}: missing required key {key!r}")
+    check_keys(data, source, "tyre", _CORE_KEYS, (*_CORE_KEYS, *_DYNAMIC_KEYS, *_OPTIONAL_KEYS), TireFileError)
     given_dynamic = [k for k in _DYNAMIC_KEYS if k in data]
     if given_dynamic and len(given_dynamic) != len(_DYNAMIC_KEYS):
         missing = [k for k in _DYNAMIC_KEYS if k not in data]
         raise TireFileError(f"{source}: dynamic friction needs all of {list(_DYNAMIC_KEYS)}; missing {missing}")
-    description = data.get("description", "")
-    if not isinstance(description, str):
-        raise TireFileError(f"{source}: key 'description' must be text, got {description!r}")
-    numbers = {k: data[k] for k in data if k != "description"}
-    for key, value in numbers.items():
-        require_number(f"{source}: key {key!r}", value, lambda _v: True, "", TireFileError)
-    dynamic = DynamicFriction(**{k: float(numbers[k]) for k in _DYNAMIC_KEYS}) if given_dynamic else None
-    optional = {k: float(numbers[k]) for k in _OPTIONAL_KEYS if k in numbers}
+    description, numbers = description_and_numbers(data, source, TireFileError)
+    dynamic = DynamicFriction(**{k: numbers[k] for k in _DYNAMIC_KEYS}) if given_dynamic else None
+    optional = {k: numbers[k] for k in _OPTIONAL_KEYS if k in numbers}
     return BrushTire(
-        **{k: float(numbers[k]) for k in _CORE_KEYS},
+        **{k: numbers[k] for k in _CORE_KEYS},
         **optional,
         dynamic=dynamic,
         description=description,

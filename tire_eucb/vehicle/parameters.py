@@ -18,7 +18,7 @@ from numpy.typing import NDArray
 
 from tire_eucb.errors import VehicleFileError
 from tire_eucb.number_check import require_number
-from tire_eucb.yaml_file import read_yaml
+from tire_eucb.yaml_file import check_keys, description_and_numbers, read_yaml
 
 FloatArray = NDArray[np.float64]
 
@@ -135,22 +135,9 @@ def vehicle_from_mapping(data: Any, source: str = "<memory>") -> VehicleParamete
         On an unknown or missing key, a non-number or a value out of range; the
         message names the key and source.
     """
-    if not isinstance(data, dict):
-        raise VehicleFileError(f"{source}: expected a mapping of vehicle keys, got {type(data).__name__}")
-    known = set(_REQUIRED_KEYS) | set(_OPTIONAL_KEYS)
-    for key in data:
-        if key not in known:
-            raise VehicleFileError(f"{source}: unknown key {key!r} (known: {', '.join(sorted(known))})")
-    for key in _REQUIRED_KEYS:
-        if key not in data:
-            raise VehicleFileError(f"{source}: missing required key {key!r}")
-    description = data.get("description", "")
-    if not isinstance(description, str):
-        raise VehicleFileError(f"{source}: key 'description' must be text, got {description!r}")
-    numbers = {k: v for k, v in data.items() if k != "description"}
-    for key, value in numbers.items():
-        _require(source, key, value, lambda _v: True, "")
-    return VehicleParameters(**{k: float(v) for k, v in numbers.items()}, description=description, source=source)
+    check_keys(data, source, "vehicle", _REQUIRED_KEYS, (*_REQUIRED_KEYS, *_OPTIONAL_KEYS), VehicleFileError)
+    description, numbers = description_and_numbers(data, source, VehicleFileError)
+    return VehicleParameters(**numbers, description=description, source=source)
 
 
 def load_vehicle(path: str | Path) -> VehicleParameters:
