@@ -174,7 +174,6 @@ class FrictionEstimator:
         self._sigma_scale = SIGMA_ALPHA**2 * (n + SIGMA_KAPPA)  # lambda + n of filterpy's sigma_points
         self._road_correlation = np.zeros((n, n))
         self._road_correlation[:n_mu, :n_mu] = s.state_covariance(n_mu, 1.0)
-        self._decay = np.ones(n)
         self._ukf = UnscentedKalmanFilter(
             dim_x=n, dim_z=2, dt=0.0, hx=None, fx=_random_walk, points=points, sqrt_fn=upper_sqrt
         )
@@ -281,7 +280,7 @@ class FrictionEstimator:
         p = ukf.P
         if self._velocity_states:
             phi = math.exp(-dt / s.velocity_correlation)
-            decay = self._decay.copy()
+            decay = np.ones(len(ukf.x))
             decay[n_mu:] = phi
             ukf.x = ukf.x * decay
             p = p * np.outer(decay, decay)
