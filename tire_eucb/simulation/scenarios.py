@@ -153,6 +153,18 @@ def _lane_change(name: str, speed_kmh: float, mu: float) -> Scenario:
     )
 
 
+def _straight_braking(name: str, road: str, friction: Callable[[float], FloatArray]) -> Scenario:
+    return Scenario(
+        name=name,
+        description=f"straight braking at 0.25 g with ABS from 22 m/s {road}",
+        duration=10.0,
+        initial_speed=22.0,
+        path=_straight,
+        acceleration=_braking(22.0, 2.0, 0.25 * GRAVITY),
+        friction=friction,
+    )
+
+
 SCENARIOS: dict[str, Scenario] = {
     s.name: s
     for s in (
@@ -168,24 +180,8 @@ SCENARIOS: dict[str, Scenario] = {
         ),
         _lane_change("double_lane_change", 80.0, 0.9),
         _lane_change("double_lane_change_wet", 60.0, 0.5),
-        Scenario(
-            name="brake_low_mu",
-            description="straight braking at 0.25 g with ABS from 22 m/s on mu 0.3",
-            duration=10.0,
-            initial_speed=22.0,
-            path=_straight,
-            acceleration=_braking(22.0, 2.0, 0.25 * GRAVITY),
-            friction=_uniform(0.3),
-        ),
-        Scenario(
-            name="split_mu",
-            description="braking at 0.25 g with ABS from 22 m/s, left wheels on mu 0.3, right on 0.9",
-            duration=10.0,
-            initial_speed=22.0,
-            path=_straight,
-            acceleration=_braking(22.0, 2.0, 0.25 * GRAVITY),
-            friction=_split(0.3, 0.9),
-        ),
+        _straight_braking("brake_low_mu", "on mu 0.3", _uniform(0.3)),
+        _straight_braking("split_mu", "with the left wheels on mu 0.3, the right on 0.9", _split(0.3, 0.9)),
         Scenario(
             name="cruise",
             description="60 s at 25 m/s on gentle curves, below 0.2 m/s^2: no excitation",
