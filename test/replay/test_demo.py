@@ -28,3 +28,9 @@ def test_demo_benchmark_score_is_the_benchmarks(tmp_path: Path, capsys) -> None:
     result = simulate(SCENARIOS["mu_step"], seed=0, duration=4.0)
     expected = score(result, run_pipeline(result))
     assert f"RMSE {expected.rmse:.3f} (mu_x {expected.rmse_x:.3f}, mu_y {expected.rmse_y:.3f})" in line
+
+
+def test_demo_too_short_to_excite_says_so(tmp_path: Path, capsys) -> None:
+    assert main(["demo", "--duration", "0.3", "--out", str(tmp_path / "demo")]) == 0
+    out = capsys.readouterr().out
+    assert "benchmark score: no sample with true utilisation >= 0.3" in out and "nan" not in out

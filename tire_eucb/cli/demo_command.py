@@ -68,19 +68,23 @@ def run(args: argparse.Namespace) -> int:
     print(f"estimate at the end:{final.removeprefix('  final')}")
     if outcome.score is not None:
         print("\n".join(score_lines(outcome.score, outcome.t0)))
-    print(benchmark_line(score(result, replayed_estimate(replay / FRICTION_CSV, result.epoch))))
+    estimate = replayed_estimate(replay / FRICTION_CSV, result.epoch)
+    print(benchmark_line(score(result, estimate)) if estimate.t.size else "benchmark score: no filter step to score")
     print(f"report: {replay / REPORT_PNG}; summary: {replay / SUMMARY_TXT}")
     return 0
 
 
 def replayed_estimate(friction_csv: Path, epoch: float) -> EstimateSeries:
     """The replay's friction estimates (its ``friction.csv``), times since the run's start."""
-    t, mu_x, mu_y = np.loadtxt(friction_csv, delimiter=",", skiprows=1, usecols=(0, 1, 2), ndmin=2).T
+    rows = friction_csv.read_text(encoding="utf-8").splitlines()[1:]
+    t, mu_x, mu_y = np.array([row.split(",")[:3] for row in rows], dtype=np.float64).reshape(-1, 3).T
     return EstimateSeries(t - epoch, mu_x, mu_y)
 
 
 def benchmark_line(s: Score) -> str:
     """The run scored as ``bench/estimation.py`` scores it (the README's table)."""
+    if math.isnan(s.rmse):
+        return f"benchmark score: no sample with true utilisation >= {EXCITED_UTILISATION:g} (a longer --duration)"
     line = (
         f"benchmark score (samples with true utilisation >= {EXCITED_UTILISATION:g}, band +-{SETTLE_BAND:g}): "
         f"RMSE {s.rmse:.3f} (mu_x {s.rmse_x:.3f}, mu_y {s.rmse_y:.3f}), settle {_seconds(s.settle)}"
