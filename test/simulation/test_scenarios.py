@@ -62,3 +62,31 @@ def test_truth_tire_is_the_stretched_curve():
         _, fy = truth.forces(zero, np.full(4, slip), fz, vx, scale, scale)
         _, fy1 = truth.forces(zero, slip / scale, fz, vx, np.ones(4), np.ones(4))
         np.testing.assert_allclose(fy, scale * fy1, rtol=1e-3)  # alpha enters through tan: ~1e-4
+
+
+def test_truth_tire_is_the_stretched_curve_in_combined_slip():
+    """Similarity holds for combined slip too: the weights G_xa, G_yk see the slips over lambda."""
+    truth = TruthTire(default_tire())
+    scale = np.array([0.3, 0.5, 0.8, 1.0])
+    fz, vx, one = np.full(4, 4000.0), np.full(4, 20.0), np.ones(4)
+    for kappa, alpha in ((0.01, 0.02), (-0.03, 0.05), (0.06, -0.08)):
+        fx, fy = truth.forces(kappa * scale, alpha * scale, fz, vx, scale, scale)
+        fx1, fy1 = truth.forces(kappa * one, alpha * one, fz, vx, one, one)
+        np.testing.assert_allclose(fx, scale * fx1, rtol=1e-3)
+        np.testing.assert_allclose(fy, scale * fy1, rtol=1e-3)
+
+
+def test_truth_tire_on_a_low_friction_road_stays_inside_its_friction_ellipse():
+    """On lambda = 0.35 the combined force reaches as far out of the pure-slip peaks' ellipse as on the
+    test road (about 3 % for the shipped file), not 27 % as with the file's weights at unscaled slips."""
+    truth = TruthTire(default_tire())
+    kappa, alpha = np.meshgrid(np.linspace(-0.3, 0.3, 121), np.radians(np.linspace(-15.0, 15.0, 121)))
+    fz, vx = np.full(kappa.shape, 4000.0), np.full(kappa.shape, 20.0)
+    reach = []
+    for lam in (1.0, 0.35):
+        scale = np.full(kappa.shape, lam)
+        fx, fy = truth.forces(kappa, alpha, fz, vx, scale, scale)
+        fx_peak, fy_peak = np.abs(fx[60]).max(), np.abs(fy[:, 60]).max()  # alpha = 0 row, kappa = 0 column
+        reach.append(np.hypot(fx / fx_peak, fy / fy_peak).max())
+    assert reach[0] < 1.06
+    assert reach[1] == pytest.approx(reach[0], abs=0.01)

@@ -18,8 +18,18 @@ fails and the braking peak falls 15 % below the driving one. A brush model scale
 same way with its friction coefficient, so a friction level mu of the road is the scale
 ``lambda = mu / mu_ref``, with ``mu_ref`` the EUCB friction identified from the unscaled
 tyre (:mod:`tire_eucb.simulation.estimator_files`): the value an estimator with the
-matching tyre file should read. The combined-slip weights (4.E50)-(4.E67) are left as
-the file has them. The scaling is per wheel, so split friction needs no second tyre.
+matching tyre file should read.
+
+Combined slip is stretched the same way: the weights G_xa (4.E51)-(4.E57), G_yk
+(4.E59)-(4.E65) and the kappa-induced S_Vyk (4.E66)-(4.E67) are evaluated at
+``kappa / lambda_x``, ``alpha / lambda_y``, so that ``F(kappa, alpha; lambda) =
+lambda F(kappa / lambda, alpha / lambda; 1)`` holds for the combined forces too. The
+file's coefficients describe the interaction on its test road, where a tyre reaches its
+peaks at slips 1 / lambda times larger; left at the unscaled slips, they hardly weaken
+either force at the small slips of a wet road, and the shipped MF 6.1 tyre at lambda =
+0.35 then pushes its resultant 27 % beyond the ellipse of its own pure-slip peaks
+(3 % on the test road): a tyre with more grip in combined slip than the road has. The
+scaling is per wheel, so split friction needs no second tyre; lambda > 0.
 
 The equations are those of :mod:`tire_eucb.models.magic_formula` (MFeval 4.3,
 useMode 111), evaluated through its stage functions with the scales as arrays,
@@ -29,6 +39,7 @@ one entry per wheel, so that one call serves four wheels on different surfaces.
 from __future__ import annotations
 
 from collections.abc import Mapping
+from dataclasses import replace
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -85,8 +96,10 @@ class TruthTire:
         with np.errstate(all="ignore"):
             op = condition_inputs(c, kappa, alpha, fz, 0.0, vx, None)
             load = load_terms(c, op)
-            fx = weighting_gxa(c, op, load) * pure_longitudinal(c, op, load).fx0  # (4.E50)
+            similar = replace(op, kappa=op.kappa / lx, alpha=op.alpha / ly)  # the weights' slips (docstring)
+            fx = weighting_gxa(c, similar, load) * pure_longitudinal(c, op, load).fx0  # (4.E50)
             lateral = pure_lateral(c, op, load, mf52=self._mf52)
-            fy = weighting_gyk(c, op, load) * lateral.fy0 + kappa_induced_fy(c, op, load, lateral.mu_y)  # (4.E58)
+            s_vyk = kappa_induced_fy(c, similar, load, lateral.mu_y)  # (4.E66)
+            fy = weighting_gyk(c, similar, load) * lateral.fy0 + s_vyk  # (4.E58)
         lifted = np.asarray(fz) <= 0.0
         return np.where(lifted, 0.0, fx), np.where(lifted, 0.0, fy)
