@@ -70,6 +70,7 @@ def _emit_score(emit: Callable[[str, float | str, str], None], prefix: str, s: S
         emit(f"{prefix}_settle_after_step", _value(s.settle_after_step), "s")
     emit(f"{prefix}_max_move", _value(s.false_move), "-")
     emit(f"{prefix}_excited_fraction", _value(s.excited_fraction), "-")
+    emit(f"{prefix}_rmse_published", _value(s.rmse_published), "-")
 
 
 def estimation(quick: bool, emit: Callable[[str, float | str, str], None], seed: int = 0) -> None:

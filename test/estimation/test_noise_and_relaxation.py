@@ -9,7 +9,7 @@ from tire_eucb.estimation.measurement import VehicleMeasurement
 from tire_eucb.estimation.measurement_model import MeasurementModel
 from tire_eucb.estimation.relaxation import RelaxedSlips
 from tire_eucb.estimation.settings import PRIOR_MU
-from tire_eucb.estimation.state import state_layout
+from tire_eucb.estimation.state import road_change, state_layout
 from tire_eucb.estimation.ukf import FrictionEstimator
 from tire_eucb.vehicle.loads import wheel_loads
 
@@ -72,19 +72,33 @@ def braking(_t):
 
 
 @pytest.mark.parametrize("rho", [0.0, 0.8])
-def test_the_road_couples_the_unexcited_direction(rho):
-    # velocity errors as white noise: a velocity-error state would couple mu_y through P as well
-    est = FrictionEstimator(CAR, TIRE, replace(SETTINGS, mu_correlation=rho, velocity_correlation=0.0))
+@pytest.mark.parametrize("velocity_correlation", [0.0, 1.0])
+def test_the_unexcited_direction_follows_its_road(rho, velocity_correlation):
+    """Straight braking reads mu_x; mu_y, never observed, scales with it (one road, rule 5), whatever P says."""
+    settings = replace(SETTINGS, mu_correlation=rho, velocity_correlation=velocity_correlation)
+    est = FrictionEstimator(CAR, TIRE, settings)
     rng = np.random.default_rng(1)
     reports = [est.step(k * 0.01, measure(*braking(k * 0.01), 0.45, 0.3, rng, 0.3)) for k in range(150)]
     final = reports[-1]
     assert not any(r.observed[1] for r in reports)  # mu_y never observed itself
+    assert any(r.updated for r in reports)
     assert abs(final.mu[0] - 0.45) < 0.08
-    if rho == 0.0:
-        assert final.mu[1] == PRIOR_MU  # Schmidt: unobserved and uncorrelated, untouched
-    else:
-        assert final.mu[1] < PRIOR_MU - 0.1  # followed mu_x down: the road scales both
-        assert final.std[1] < SETTINGS.initial_std
+    assert final.mu[1] / PRIOR_MU == pytest.approx(final.mu[0] / PRIOR_MU, rel=1e-9)
+    assert final.std[1] < SETTINGS.initial_std
+
+
+def test_per_axle_states_follow_their_own_axle():
+    """Per axle, a state follows the observed states of its own axle; with none, the car's."""
+    layout = state_layout(per_axle=True)
+    before = np.full(4, 0.7)
+    after = np.array([0.35, 0.7, 0.56, 0.7])  # mu_x front halved, mu_x rear * 0.8
+    change = road_change(layout, before, after, [True, False, True, False])
+    np.testing.assert_allclose(np.exp(change), [0.5, 0.5, 0.8, 0.8])
+    only_front = road_change(layout, before, after, [True, False, False, False])
+    np.testing.assert_allclose(np.exp(only_front), 0.5)  # nothing observed on the rear axle
+    np.testing.assert_array_equal(road_change(layout, before, after, [False] * 4), 0.0)
+    vehicle = state_layout(per_axle=False)
+    np.testing.assert_allclose(np.exp(road_change(vehicle, [0.7, 0.7], [0.35, 0.7], [True, False])), 0.5)
 
 
 def test_converges_from_a_too_high_start_while_braking():
@@ -98,19 +112,23 @@ def test_converges_from_a_too_high_start_while_braking():
 
 def test_velocity_error_states_take_the_odometry_bias_off_friction():
     # The weave with the odometry's v_y off by 0.03 m/s (an INS error correlated over seconds): as a
-    # state the error is estimated from the linear range, and mu_y stays nearer the truth than when
-    # the filter takes the error for white noise.
+    # state the error is estimated from the linear range, and mu_y stays nearer the truth over the
+    # last 1.5 s than when the filter takes the error for white noise (two noise seeds, RMSE).
     truth = (0.8, 0.55)
     errors = {}
     for tau in (0.0, 1.0):
-        est = FrictionEstimator(CAR, TIRE, replace(SETTINGS, velocity_correlation=tau))
-        rng = np.random.default_rng(4)
-        for k in range(300):
-            m = measure(*manoeuvre(k * 0.01), *truth, rng, 0.3)
-            est.step(k * 0.01, replace(m, vy=m.vy + 0.03))
-        errors[tau] = abs(est.mu[1] - truth[1])
-        if tau > 0.0:
-            assert est.velocity_error[1] > 0.0  # the right sign; the weave cancels much of its effect
-        else:
-            np.testing.assert_array_equal(est.velocity_error, 0.0)
-    assert errors[1.0] < 0.5 * errors[0.0]
+        squares = []
+        for seed in (4, 5):
+            est = FrictionEstimator(CAR, TIRE, replace(SETTINGS, velocity_correlation=tau))
+            rng = np.random.default_rng(seed)
+            for k in range(300):
+                m = measure(*manoeuvre(k * 0.01), *truth, rng, 0.3)
+                report = est.step(k * 0.01, replace(m, vy=m.vy + 0.03))
+                if k >= 150:
+                    squares.append((report.mu[1] - truth[1]) ** 2)
+            if tau > 0.0:
+                assert est.velocity_error[1] > 0.0  # the right sign; the weave cancels much of its effect
+            else:
+                np.testing.assert_array_equal(est.velocity_error, 0.0)
+        errors[tau] = np.sqrt(np.mean(squares))
+    assert errors[1.0] < 0.85 * errors[0.0]

@@ -1,12 +1,15 @@
 """The estimator on simulated drives: it converges with excitation and stays put without."""
 
+import math
+
 import numpy as np
+import pytest
 
 from tire_eucb.estimation.measurement import VehicleMeasurement
 from tire_eucb.estimation.settings import PRIOR_MU
 from tire_eucb.estimation.ukf import FrictionEstimator
 from tire_eucb.simulation.estimator_files import estimator_vehicle
-from tire_eucb.simulation.evaluation import run_pipeline, score
+from tire_eucb.simulation.evaluation import EstimateSeries, run_pipeline, score
 from tire_eucb.simulation.run import simulate
 from tire_eucb.simulation.scenarios import SCENARIOS
 
@@ -37,3 +40,16 @@ def test_does_not_move_while_cruising():
     s = score(result, run_pipeline(result))
     assert s.excited_fraction == 0.0
     assert s.false_move <= 0.05
+
+
+def test_scores_of_a_known_error():
+    """A straight stop read 0.1 high in x and 0.2 high in y: only x is excited, so the benchmark's RMSE
+    is 0.1; the published RMSE counts both from the first excited sample on, sqrt((0.1^2 + 0.2^2) / 2)."""
+    result = simulate(SCENARIOS["brake_low_mu"], duration=4.0)
+    truth = result.truth
+    estimate = EstimateSeries(truth.t.copy(), truth.mu_x + 0.1, truth.mu_y + 0.2)
+    s = score(result, estimate)
+    assert np.isnan(s.rmse_y)
+    assert s.rmse == pytest.approx(0.1)
+    assert s.rmse_published == pytest.approx(np.sqrt((0.1**2 + 0.2**2) / 2.0))
+    assert s.settle == math.inf  # never within 0.05

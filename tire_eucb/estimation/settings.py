@@ -78,8 +78,8 @@ class EstimatorSettings:
     front and rear tyres run on the same surface most of the time. The anisotropy of a tyre
     (mu_x / mu_y) is a property of the tyre, nearly constant, so the two are strongly but
     not fully correlated: 0.8 leaves a standard deviation of 0.6 sigma for the difference.
-    A measured utilisation in one direction thereby also informs the other direction's
-    *covariance*; the update still moves only the observed states (:mod:`.ukf`, rule 5)."""
+    It shapes the joint update when both directions are observed; a direction that is not
+    observed follows the observed one's relative change instead (:mod:`.ukf`, rule 5)."""
     gate_probability: float = 0.999
     """Probability of the chi-square quantile of the Mahalanobis gate [-]: one step in a thousand of a
     consistent filter is rejected (0.1 s in 100 s at 100 Hz); the quantile's degrees of freedom are

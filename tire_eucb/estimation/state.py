@@ -18,11 +18,12 @@ from dataclasses import dataclass
 from enum import IntEnum
 
 import numpy as np
-from numpy.typing import NDArray
+from numpy.typing import ArrayLike, NDArray
 
 from tire_eucb.vehicle.wheels import FRONT_WHEELS, N_WHEELS, REAR_WHEELS
 
 IntArray = NDArray[np.intp]
+FloatArray = NDArray[np.float64]
 
 
 class VehicleState(IntEnum):
@@ -61,6 +62,15 @@ class StateLayout:
     """Indices of the mu_x states."""
     mu_y_states: IntArray
     """Indices of the mu_y states."""
+    road: IntArray
+    """For each state, the surface its wheels are on: 0 for every state of the vehicle-wide
+    layout, 0 (front) and 1 (rear) per axle; the states of one surface scale together
+    (:mod:`.ukf`, rule 5)."""
+
+    @property
+    def same_road(self) -> NDArray[np.bool_]:
+        """``[i, j]``: states i and j are on one surface, shape (n_states, n_states)."""
+        return self.road[:, None] == self.road[None, :]
 
     @property
     def size(self) -> int:
@@ -78,6 +88,7 @@ def state_layout(per_axle: bool) -> StateLayout:
             wheel_mu_y=np.full(N_WHEELS, VehicleState.MU_Y, dtype=np.intp),
             mu_x_states=np.array([VehicleState.MU_X], dtype=np.intp),
             mu_y_states=np.array([VehicleState.MU_Y], dtype=np.intp),
+            road=np.zeros(len(states), dtype=np.intp),
         )
     wheel_mu_x = np.empty(N_WHEELS, dtype=np.intp)
     wheel_mu_y = np.empty(N_WHEELS, dtype=np.intp)
@@ -89,4 +100,36 @@ def state_layout(per_axle: bool) -> StateLayout:
         wheel_mu_y=wheel_mu_y,
         mu_x_states=np.array([AxleState.MU_X_FRONT, AxleState.MU_X_REAR], dtype=np.intp),
         mu_y_states=np.array([AxleState.MU_Y_FRONT, AxleState.MU_Y_REAR], dtype=np.intp),
+        road=np.array([0, 0, 1, 1], dtype=np.intp),
     )
+
+
+def road_change(layout: StateLayout, before: ArrayLike, after: ArrayLike, observed: ArrayLike) -> FloatArray:
+    """Log of the relative change of each state's road over an update.
+
+    The geometric mean of ``after / before`` over the observed states of the state's surface
+    (:attr:`StateLayout.road`), or over all observed states if none of its surface is (one
+    surface under the car); 0 if nothing is observed.
+
+    Parameters
+    ----------
+    layout : StateLayout
+        The states.
+    before, after : array_like
+        Friction states before and after the update, positive, shape (n_states,).
+    observed : array_like of bool
+        The states the update observed, shape (n_states,).
+
+    Returns
+    -------
+    ndarray
+        ``log`` of the factor, shape (n_states,).
+    """
+    seen = np.asarray(observed, dtype=bool)
+    if not seen.any():
+        return np.zeros(seen.size)
+    log_change = np.where(seen, np.log(np.asarray(after, dtype=np.float64) / np.asarray(before, dtype=np.float64)), 0.0)
+    same = layout.same_road & seen  # [state, observed state of its surface]
+    counts = same.sum(axis=1)
+    car = log_change.sum() / np.count_nonzero(seen)
+    return np.where(counts > 0, (same @ log_change) / np.maximum(counts, 1), car)

@@ -53,9 +53,22 @@ Rules, in the order a step applies them
    below ``excitation_threshold`` is not used (Schmidt's consider update: that
    state's spread stays in S as noise, its column of the statistical
    linearisation ``J`` is zeroed in the gain): in the linear tyre range model
-   errors would otherwise push mu around. Such a state still moves through its
-   correlation with the observed ones (``mu_correlation``: one road scales
-   mu_x and mu_y), ``K = P J_obs^T S^-1``. The excitation of friction is measured
+   errors would otherwise push mu around. The observed states are updated with
+   ``K = P J_obs^T S^-1``; an unobserved friction state is not moved by the gain but
+   follows its road: it is multiplied by the relative change of the observed states
+   of the same surface (:attr:`.state.StateLayout.road`; of any surface if none of
+   its own is observed) to the power ``w``, and its row and column of P by the same
+   factor. One road scales the whole friction ellipse (the similarity method,
+   Pacejka 2012 ch. 4, as the simulator's truth does): braking on a wet road that
+   reads mu_x from 0.7 to 0.35 halves a mu_y that nothing has read (``w = 1``). ``w`` is
+   the share of its prior relative variance the state has left (``P_jj / mu_j^2`` over
+   the prior's, at most 1), so a direction read a moment ago keeps what was read: a
+   road's anisotropy may differ from the tyre file's. Left to the covariance, the
+   unobserved state would follow only as far as P still correlates it with the
+   observed one, and the combined-slip updates wear that correlation away (measured in
+   ``mu_step``: from the prior's 0.8 to -0.05..-0.37 within one brake pulse), so a
+   straight stop on 0.3 left mu_y wherever the last combined step had put it
+   (0.05-0.7). The excitation of friction is measured
    against R plus the velocity errors' share ``J_v P_vv J_v^T`` (nuisance, noise to
    friction). No friction state above the threshold: ``frozen``, no update of
    friction; the velocity errors, observable in the linear
@@ -90,7 +103,7 @@ from tire_eucb.estimation.measurement_model import Channel, MeasurementModel, St
 from tire_eucb.estimation.relaxation import RelaxedSlips
 from tire_eucb.estimation.report import EstimateReport
 from tire_eucb.estimation.settings import PRIOR_MU, EstimatorSettings
-from tire_eucb.estimation.state import state_layout
+from tire_eucb.estimation.state import road_change, state_layout
 from tire_eucb.models.brush_tire import BrushTire
 from tire_eucb.vehicle.parameters import VehicleParameters
 
@@ -350,21 +363,43 @@ class FrictionEstimator:
             gain = pxz @ innovation.s_inv
         else:
             # The measurement's direct dependence on the unobserved states is dropped (their
-            # columns of J = P_zx P^-1), the rest kept: an unobserved state moves only through
-            # its correlation with the observed ones (the road scales both, settings.mu_correlation),
-            # never on its own weak, model-error dominated sensitivity; S keeps their spread as noise.
+            # columns of J = P_zx P^-1), the rest kept: the observed states (and the velocity
+            # errors) are updated as if the unobserved ones were known, S keeps their spread as
+            # noise; the unobserved friction states then follow their road (rule 5), never their
+            # own weak, model-error dominated sensitivity.
             jacobian = innovation.jacobian.copy()
             jacobian[:, ~observed] = 0.0
             gain = (ukf.P @ jacobian.T) @ innovation.s_inv
+        n_mu = self._n_mu
+        unobserved = np.flatnonzero(~observed[:n_mu])
         if not friction:
-            gain[: self._n_mu] = 0.0  # frozen: only the velocity errors learn from this step
+            gain[:n_mu] = 0.0  # frozen: only the velocity errors learn from this step
+        else:
+            gain[unobserved] = 0.0  # they follow the observed ones instead (rule 5)
         p = ukf.P - gain @ pxz.T - pxz @ gain.T + gain @ innovation.s @ gain.T
         x = ukf.x + gain @ innovation.y
-        x[: self._n_mu] = np.clip(x[: self._n_mu], s.mu_min, s.mu_max)
+        x[:n_mu] = np.clip(x[:n_mu], s.mu_min, s.mu_max)
+        if friction and unobserved.size:
+            scale = np.ones(len(x))
+            scale[unobserved] = self._road_scale(ukf.x[:n_mu], x[:n_mu], observed[:n_mu])
+            x[unobserved] = np.clip(ukf.x[unobserved] * scale[unobserved], s.mu_min, s.mu_max)
+            p = p * np.outer(scale, scale)
         ukf.x = x
         ukf.P = repair_covariance(p)
         ukf.K, ukf.y, ukf.S, ukf.SI = gain, innovation.y, innovation.s, innovation.s_inv
         ukf.x_post, ukf.P_post = ukf.x.copy(), ukf.P.copy()
+
+    def _road_scale(self, before: FloatArray, after: FloatArray, observed: NDArray[np.bool_]) -> FloatArray:
+        """Factor of each unobserved friction state: its road's relative change to the power w (rule 5).
+
+        ``w`` is the share of its prior relative variance the state has left,
+        ``(P_jj / mu_j^2) / (P0_jj / mu0_j^2)``, capped at 1.
+        """
+        unobserved = ~observed
+        relative_variance = np.diag(self._ukf.P)[: self._n_mu][unobserved] / before[unobserved] ** 2
+        prior = self._caps[: self._n_mu][unobserved] / self._initial_x[: self._n_mu][unobserved] ** 2
+        weight = np.minimum(1.0, relative_variance / prior)
+        return np.exp(weight * road_change(self.layout, before, after, observed)[unobserved])
 
     def _report(
         self,

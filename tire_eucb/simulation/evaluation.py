@@ -19,6 +19,10 @@ at each filter step. The metrics compare that with the truth (:mod:`.run`):
   window; infinite if it never does.
 - **false move**: the largest ``|mu_est(t) - mu_est(t_0)|`` over the run, t_0 its
   first filter step: what the estimate did without cause (for ``cruise``).
+- **published RMSE**: of ``mu_est - mu_true`` in both directions over every sample from
+  the first excited one (either direction) to the end: what the estimate on the topic is
+  worth to its user, the direction that is not excited included (mu_y in a straight stop).
+  Not a goal of issue 4; it shows what the excited-only RMSE does not.
 """
 
 from __future__ import annotations
@@ -111,13 +115,15 @@ class Score:
     """Largest move of the estimate from its first value, either direction [-]."""
     excited_fraction: float
     """Share of the samples excited in some direction [-]."""
+    rmse_published: float
+    """RMSE of both directions over every sample from the first excited one on [-]; NaN if none is."""
 
 
 def score(result: SimulationResult, estimate: EstimateSeries) -> Score:
     """Compare an estimate with the truth of its run (module docstring)."""
     truth = result.truth
     step = result.scenario.step_time
-    errors, settles, settles_step, per_direction = [], [], [], []
+    errors, settles, settles_step, per_direction, published = [], [], [], [], []
     excited_any = np.zeros(truth.t.size, dtype=bool)
     for est, true, utilisation in ((estimate.mu_x, truth.mu_x, truth.utilisation_x),
                                    (estimate.mu_y, truth.mu_y, truth.utilisation_y)):  # fmt: skip
@@ -125,6 +131,7 @@ def score(result: SimulationResult, estimate: EstimateSeries) -> Score:
         excited_any |= excited
         error = np.interp(truth.t, estimate.t, est) - true
         error[truth.t < estimate.t[0]] = np.nan
+        published.append(error)
         mask = excited & np.isfinite(error)
         errors.append(error[mask])
         per_direction.append(_rms(error[mask]))
@@ -134,6 +141,8 @@ def score(result: SimulationResult, estimate: EstimateSeries) -> Score:
             if inside.any():
                 (settles if i == 0 else settles_step).append(_settling(truth.t[inside], error[inside]))
     moves = [np.max(np.abs(m - m[0])) for m in (estimate.mu_x, estimate.mu_y)]
+    after = truth.t >= truth.t[np.argmax(excited_any)] if excited_any.any() else np.zeros(truth.t.size, dtype=bool)
+    shown = np.concatenate([e[after] for e in published])
     return Score(
         rmse=_rms(np.concatenate(errors)),
         rmse_x=per_direction[0],
@@ -142,6 +151,7 @@ def score(result: SimulationResult, estimate: EstimateSeries) -> Score:
         settle_after_step=max(settles_step, default=math.nan) if step is not None else math.nan,
         false_move=float(max(moves)),
         excited_fraction=float(excited_any.mean()),
+        rmse_published=_rms(shown[np.isfinite(shown)]),
     )
 
 
