@@ -16,6 +16,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from enum import IntEnum
+from functools import cached_property
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -67,7 +68,7 @@ class StateLayout:
     layout, 0 (front) and 1 (rear) per axle; the states of one surface scale together
     (:mod:`.ukf`, rule 5)."""
 
-    @property
+    @cached_property
     def same_road(self) -> NDArray[np.bool_]:
         """``[i, j]``: states i and j are on one surface, shape (n_states, n_states)."""
         return self.road[:, None] == self.road[None, :]

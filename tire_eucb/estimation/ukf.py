@@ -178,6 +178,7 @@ class FrictionEstimator:
         initial[:n_mu] = np.clip(PRIOR_MU if s.initial_mu is None else s.initial_mu, s.mu_min, s.mu_max)
         self._initial_x = initial
         self._caps = np.full(n, s.initial_std**2)
+        self._prior_relative_variance = self._caps[:n_mu] / initial[:n_mu] ** 2  # rule 5's w
         self._initial_p = np.zeros((n, n))
         self._initial_p[:n_mu, :n_mu] = s.state_covariance(n_mu, s.initial_std**2)
         if self._velocity_states:
@@ -381,7 +382,7 @@ class FrictionEstimator:
         x[:n_mu] = np.clip(x[:n_mu], s.mu_min, s.mu_max)
         if friction and unobserved.size:
             scale = np.ones(len(x))
-            scale[unobserved] = self._road_scale(ukf.x[:n_mu], x[:n_mu], observed[:n_mu])
+            scale[unobserved] = self._road_scale(ukf.x[:n_mu], x[:n_mu], observed[:n_mu], unobserved)
             x[unobserved] = np.clip(ukf.x[unobserved] * scale[unobserved], s.mu_min, s.mu_max)
             p = p * np.outer(scale, scale)
         ukf.x = x
@@ -389,16 +390,16 @@ class FrictionEstimator:
         ukf.K, ukf.y, ukf.S, ukf.SI = gain, innovation.y, innovation.s, innovation.s_inv
         ukf.x_post, ukf.P_post = ukf.x.copy(), ukf.P.copy()
 
-    def _road_scale(self, before: FloatArray, after: FloatArray, observed: NDArray[np.bool_]) -> FloatArray:
+    def _road_scale(
+        self, before: FloatArray, after: FloatArray, observed: NDArray[np.bool_], unobserved: NDArray[np.intp]
+    ) -> FloatArray:
         """Factor of each unobserved friction state: its road's relative change to the power w (rule 5).
 
         ``w`` is the share of its prior relative variance the state has left,
         ``(P_jj / mu_j^2) / (P0_jj / mu0_j^2)``, capped at 1.
         """
-        unobserved = ~observed
-        relative_variance = np.diag(self._ukf.P)[: self._n_mu][unobserved] / before[unobserved] ** 2
-        prior = self._caps[: self._n_mu][unobserved] / self._initial_x[: self._n_mu][unobserved] ** 2
-        weight = np.minimum(1.0, relative_variance / prior)
+        relative_variance = np.diag(self._ukf.P)[unobserved] / before[unobserved] ** 2
+        weight = np.minimum(1.0, relative_variance / self._prior_relative_variance[unobserved])
         return np.exp(weight * road_change(self.layout, before, after, observed)[unobserved])
 
     def _report(
