@@ -23,6 +23,20 @@ def test_prediction_at_the_true_friction_reproduces_the_measurement():
     np.testing.assert_allclose(z, [m.ax, m.ay], atol=1e-6)
 
 
+def test_asymmetric_longitudinal_friction_is_the_tyre_models():
+    # braking hard and driving: each wheel's friction is that of its force's direction, as in eucb()
+    from dataclasses import replace
+
+    tire = replace(TIRE, mu_x_asymmetry=0.08)
+    vx, vy, r, steer, _ = manoeuvre(0.6)
+    for kappa in (np.full(4, -0.08), np.array([0.08, 0.08, -0.02, -0.02])):
+        m = measure(vx, vy, r, steer, kappa, 0.8, 0.55, tire=tire)
+        asymmetric = MeasurementModel(CAR, tire, LAYOUT)
+        np.testing.assert_allclose(asymmetric.predict([0.8, 0.55], asymmetric.prepare(m)), [m.ax, m.ay], atol=1e-6)
+        symmetric = model()
+        assert abs(symmetric.predict([0.8, 0.55], symmetric.prepare(m))[Channel.AX] - m.ax) > 0.1
+
+
 def test_prediction_broadcasts_over_sigma_points():
     mm = model()
     context = mm.prepare(measure(*manoeuvre(0.6), 0.8, 0.55))

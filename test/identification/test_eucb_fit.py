@@ -105,6 +105,18 @@ def test_recovers_lateral_offsets() -> None:
     assert fit.tire.fy_offset == pytest.approx(truth.fy_offset, rel=1e-5)
 
 
+def test_recovers_longitudinal_asymmetry() -> None:
+    truth = replace(TRUTH, mu_x_asymmetry=0.06)
+    lon, lat = sweeps(truth)
+    fit = fit_eucb(lon, lat, offsets=True, fz_nominal=4000.0)
+    assert fit.tire.mu_x_asymmetry == pytest.approx(0.06, rel=1e-5)
+    assert fit.tire.mu_x == pytest.approx(truth.mu_x, rel=1e-6)
+    # braking data alone cannot tell the asymmetry: it is left out, not guessed
+    dense, _ = sweeps(truth, n=1201)
+    braking = dense.select(np.flatnonzero(dense.kappa <= 0))
+    assert fit_eucb(braking, lat, offsets=True, fz_nominal=4000.0).tire.mu_x_asymmetry == 0.0
+
+
 def test_default_nominal_load_is_a_data_level() -> None:
     lon, lat = sweeps(TRUTH)
     fit = fit_eucb(lon, lat)
@@ -145,6 +157,13 @@ def test_fit_to_magic_formula_data_predicts_combined_slip() -> None:
     lat = Measurements(fz, zero, alpha, zero, vx, nan, zero, mf_pure_fy(mf, alpha, fz))
     fit = fit_eucb(lon, lat, offsets=True)
     tire = fit.tire
+    # the file's S_Vx (PVX1 0.068 F_z) lifts the driving peak above the braking one: the fit says so,
+    # and following it fits F_x better than the symmetric tyre fitted to the same data
+    assert tire.mu_x_asymmetry > 0.02
+    symmetric = fit_eucb(lon, lat).tire
+    assert deviation_percent(eucb(tire, kappa, 0.0, fz)[0], lon.fx) < deviation_percent(
+        eucb(symmetric, kappa, 0.0, fz)[0], lon.fx
+    )
     # the brush shape is not MF's: MF 6.1's F_x peaks sharply and falls to 0.7 of the peak, and its
     # K_xk grows faster than linearly with load (the EUCB load law is at most linear): ~9 % on F_x;
     # F_y fits to ~2.5 %
@@ -159,7 +178,8 @@ def test_fit_to_magic_formula_data_predicts_combined_slip() -> None:
         c = tire.coefficients(load)
         a_eff = a + tire.alpha_offset
         sx, sy = k / (1 + k), -math.tan(a_eff) / (1 + k)  # eq (1)-(2)
-        ref = eq28_as_printed(sx, sy, load, float(c.kx), float(c.ky), float(c.mu_x), float(c.mu_y))
+        mu_x = float(c.mu_x) * (1 + math.copysign(tire.mu_x_asymmetry, sx))  # the direction's friction
+        ref = eq28_as_printed(sx, sy, load, float(c.kx), float(c.ky), mu_x, float(c.mu_y))
         got = eucb(tire, k, a, load)
         assert float(got[0]) == pytest.approx(ref[0], rel=1e-9)
         assert float(got[1]) == pytest.approx(ref[1] + tire.fy_offset * load, rel=1e-9)

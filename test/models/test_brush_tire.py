@@ -111,7 +111,7 @@ def test_write_and_read_back(tmp_path: Path) -> None:
 
     tire = BrushTire(
         91234.5678, 40e3, 1.0, 0.7, 5000.0, dynamic=DynamicFriction(1.2, 0.8, 1.0, 1.1, 3.0, 2.5),
-        kx_load_exponent=0.61, fy_offset=-0.012, description="fitted: 'x' # y",
+        kx_load_exponent=0.61, fy_offset=-0.012, mu_x_asymmetry=0.055, description="fitted: 'x' # y",
     )  # fmt: skip
     path = tmp_path / "out.yaml"
     write_brush_tire(tire, path, header="a header\nof two lines")
@@ -125,3 +125,26 @@ def test_exponent_without_sign_is_a_number(tmp_path: Path) -> None:
     # YAML 1.1 would read 1.0e5 as text; a tyre engineer means a number
     tire = load_brush_tire(write(tmp_path, "kx: 1.0e5\nky: 9e4\nmu_x: 1\nmu_y: 0.7\nfz_nominal: 5.0E3\n"))
     assert (tire.kx, tire.ky, tire.mu_x, tire.fz_nominal) == (1e5, 9e4, 1.0, 5000.0)
+
+
+def test_longitudinal_asymmetry_sets_each_direction_friction() -> None:
+    from tire_eucb.models.dugoff import dugoff
+    from tire_eucb.models.eucb import eucb
+
+    a = 0.06
+    tire = BrushTire(90e3, 40e3, 1.0, 0.7, 5000.0, mu_x_asymmetry=a)
+    # full sliding in pure slip: |F_x| = mu F_z exactly, the mu of the force's direction
+    assert float(eucb(tire, 0.5, 0.0, 5000.0)[0]) == pytest.approx((1 + a) * 5000.0, rel=1e-12)
+    assert float(eucb(tire, -0.5, 0.0, 5000.0)[0]) == pytest.approx(-(1 - a) * 5000.0, rel=1e-12)
+    # so does Dugoff (its saturation is mu F_z / 2 |lambda| per direction)
+    plain = BrushTire(90e3, 40e3, 1.0 + a, 0.7, 5000.0)
+    assert float(dugoff(tire, 0.3, 0.0, 5000.0)[0]) == pytest.approx(float(dugoff(plain, 0.3, 0.0, 5000.0)[0]))
+    # no longitudinal force at S_x = 0 either way: combined slip is continuous across it
+    side = [eucb(tire, s, 0.05, 5000.0) for s in (-1e-12, 0.0, 1e-12)]
+    assert [float(f[1]) for f in side] == pytest.approx([float(side[1][1])] * 3, rel=1e-9)
+    assert abs(float(side[0][0])) < 1e-6 and float(side[1][0]) == 0.0
+    # the linear range is the stiffness's alone
+    symmetric = BrushTire(90e3, 40e3, 1.0, 0.7, 5000.0)
+    assert float(eucb(tire, 1e-6, 0.0, 5000.0)[0]) == pytest.approx(float(eucb(symmetric, 1e-6, 0.0, 5000.0)[0]))
+    with pytest.raises(TireFileError, match="'mu_x_asymmetry' must be in"):
+        BrushTire(90e3, 40e3, 1.0, 0.7, 5000.0, mu_x_asymmetry=0.6)

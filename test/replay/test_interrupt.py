@@ -15,11 +15,17 @@ from rosbags.rosbag2 import Reader
 from replay.bags import drive_bag
 
 
+def foreground() -> None:
+    """The child's SIGINT as a terminal's foreground job has it: a test run in the background
+    (``pytest &`` in a script) hands its children SIGINT ignored, and Python keeps it so."""
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
 def test_sigint_leaves_complete_outputs(tmp_path: Path, params: Path) -> None:
     bag = drive_bag(tmp_path / "bag", 150.0)
     out = tmp_path / "out"
     command = [sys.executable, "-m", "tire_eucb", "replay", str(bag), "--params", str(params), "--out", str(out)]
-    child = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    child = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, preexec_fn=foreground)
     deadline = time.monotonic() + 60
     while not (out / ".replay-partial" / "forces.csv").exists() and time.monotonic() < deadline:
         time.sleep(0.05)
@@ -45,14 +51,14 @@ def test_sigint_with_jobs_finishes_the_started_bags(tmp_path: Path, params: Path
     out = tmp_path / "out"
     command = [sys.executable, "-m", "tire_eucb", "replay", *map(str, bags), "--params", str(params), "--out",
                str(out), "--jobs", "2"]  # fmt: skip
-    child = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    child = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, preexec_fn=foreground)
     deadline = time.monotonic() + 60
     while not (out / "a" / ".replay-partial" / "forces.csv").exists() and time.monotonic() < deadline:
         time.sleep(0.05)
     time.sleep(1.0)
     child.send_signal(signal.SIGINT)
     stdout, stderr = child.communicate(timeout=60)
-    assert child.returncode == 130, stderr
+    assert child.returncode == 130, stdout + stderr
     assert "interrupted" in stdout
     with (out / "summary.csv").open(newline="") as handle:
         status = [row["status"] for row in csv.DictReader(handle)]

@@ -273,7 +273,7 @@ class MeasurementModel:
         """
         x = np.asarray(states, dtype=np.float64)
         c = context
-        mu_x = x[..., self.layout.wheel_mu_x] * c.load_factor_x
+        mu_x = x[..., self.layout.wheel_mu_x] * c.load_factor_x * self.tire.longitudinal_direction_factor(c.slips.sx)
         mu_y = x[..., self.layout.wheel_mu_y] * c.load_factor_y
         fx, fy = self.force_model(c.slips, c.fz, c.kx, c.ky, mu_x, mu_y)
         return fx, fy + c.fy_offset

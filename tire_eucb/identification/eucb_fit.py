@@ -78,6 +78,8 @@ def channel_parameters(axis: str, dynamic: bool, offsets: bool) -> list[Paramete
             Parameter(f"h_{axis}", 0.0, 10.0),
             Parameter(f"v_m{axis}", 0.1, 30.0),
         ]
+    if offsets and axis == "x":
+        names.append(Parameter("mu_x_asymmetry", -0.5, 0.5))
     if offsets and axis == "y":
         names += [Parameter("alpha_offset", -0.1, 0.1), Parameter("fy_offset", -0.2, 0.2)]
     return names
@@ -154,11 +156,14 @@ def _start_values(
     theoretical = theoretical_from_practical(slip, 0.0).sx if axis == "x" else -theoretical_from_practical(0.0, slip).sy
     sign = 1.0 if axis == "x" else -1.0  # ISO-W: F_y falls with alpha
     index, levels = bin_levels(fz, LOAD_LEVEL_TOLERANCE)
-    stiffness, friction, tail, level_loads = [], [], [], []
+    stiffness, friction, tail, level_loads, asymmetry = [], [], [], [], []
     for i, load in enumerate(levels):
         here = index == i
         s, f, z = theoretical[here], sign * force[here], fz[here]
         peak = np.max(np.abs(f / z))
+        if np.any(s > 0) and np.any(s < 0):  # both directions: (peak+ - peak-) / (peak+ + peak-)
+            up, down = np.max(f[s > 0] / z[s > 0]), -np.min(f[s < 0] / z[s < 0])
+            asymmetry.append(float((up - down) / (up + down)) if up + down > 0 else 0.0)
         small = np.abs(f / z) < 0.3 * peak  # the linear range, well before the peak
         if np.count_nonzero(small) < 3 or peak <= 0:
             continue
@@ -184,6 +189,8 @@ def _start_values(
         f"mu_{axis}": math.exp(log_mu0),
         f"mu_{axis}_load_sensitivity": float(np.clip(sensitivity, -2.0, 0.0)),
     }
+    if axis == "x":
+        start["mu_x_asymmetry"] = float(np.clip(np.median(asymmetry), -0.5, 0.5)) if asymmetry else 0.0
     if dynamic:  # the peak is the static friction, the far tail the dynamic one
         start[f"mu_s{axis}"] = start[f"mu_{axis}"]
         start[f"mu_{axis}"] = float(min(np.median(tail), 0.98 * start[f"mu_s{axis}"]))
@@ -203,6 +210,8 @@ def _fit_channel(
     force = points.fx if axis == "x" else points.fy
     fz, vx = points.fz, points.vx
     parameters = channel_parameters(axis, dynamic, offsets)
+    if not (np.any(slip > 0) and np.any(slip < 0)):  # one direction only: its asymmetry is unknowable
+        parameters = [p for p in parameters if p.key != "mu_x_asymmetry"]
     start = _start_values(axis, slip, fz, force, base.fz_nominal, dynamic)
     if dynamic:
         start[f"mu_{axis}/mu_s{axis}"] = start[f"mu_{axis}"] / start[f"mu_s{axis}"]
@@ -251,7 +260,9 @@ def fit_eucb(
         Fit the speed-dependent friction of eq (30) as well (the points' ``vx``
         sets the sliding speed).
     offsets : bool
-        Fit the lateral offsets ``alpha_offset`` and ``fy_offset`` (ply-steer, conicity).
+        Fit the offsets: the lateral ``alpha_offset`` and ``fy_offset`` (ply-steer, conicity)
+        and the longitudinal ``mu_x_asymmetry`` (the Magic Formula's S_Vx,
+        :mod:`tire_eucb.models.brush_tire`), which needs driving and braking points.
     fz_nominal : float, optional
         Nominal load of the result [N]; default the load level nearest the mean load.
     progress : callable, optional

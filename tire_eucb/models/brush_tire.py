@@ -27,6 +27,15 @@ Optional keys
     S_Hy and S_Vy (Pacejka 2012 (4.E27), (4.E29)): the models see the slip angle
     ``alpha + alpha_offset`` and add ``fy_offset F_z`` to F_y, so that a free-rolling
     tyre at zero slip angle carries a residual lateral force.
+``mu_x_asymmetry`` [-] (default 0, magnitude at most 0.5)
+    Driving and braking friction differ: a positive (driving) F_x slides at
+    ``(1 + mu_x_asymmetry) mu_x``, a negative (braking) one at ``(1 - mu_x_asymmetry) mu_x``,
+    so ``mu_x`` is their mean. This is the Magic Formula's vertical shift
+    ``S_Vx = F_z PVX1 LMUX'`` (Pacejka 2012 (4.E18)), which lifts both peaks of F_x0 by the
+    same force, ``D + S_Vx`` driving and ``-D + S_Vx`` braking, and scales with friction
+    (``LMUX'``), so ``mu_x_asymmetry = S_Vx / D`` is one number at every friction. Both
+    parts of a combined-slip force use the friction of the direction of its ``S_x``;
+    at ``S_x = 0`` the longitudinal force is zero either way, so the force is continuous.
 ``v_nominal`` (default 16.7 m/s, MF-Tyre's usual LONGVL)
     Wheel-centre speed used when an input gives none (sliding speed of eq 30).
 ``description``
@@ -131,6 +140,8 @@ class BrushTire:
     """Horizontal shift of the lateral characteristic [rad] (ply-steer, conicity)."""
     fy_offset: float = 0.0
     """Vertical shift of the lateral characteristic per unit load [-]."""
+    mu_x_asymmetry: float = 0.0
+    """Relative excess of the driving over the mean longitudinal friction, and shortfall of the braking one [-]."""
     v_nominal: float = V_NOMINAL_DEFAULT
     """Wheel-centre speed used when none is given [m/s]."""
     description: str = ""
@@ -148,6 +159,7 @@ class BrushTire:
             _require(self, key, getattr(self, key), lambda v: -2 <= v <= 0, "in [-2, 0]")
         _require(self, "alpha_offset", self.alpha_offset, lambda v: abs(v) <= 0.1, "in [-0.1, 0.1]")
         _require(self, "fy_offset", self.fy_offset, lambda v: abs(v) <= 0.2, "in [-0.2, 0.2]")
+        _require(self, "mu_x_asymmetry", self.mu_x_asymmetry, lambda v: abs(v) <= 0.5, "in [-0.5, 0.5]")
         if self.dynamic is not None:
             for f in fields(DynamicFriction):
                 value = getattr(self.dynamic, f.name)
@@ -162,13 +174,19 @@ class BrushTire:
         """The lateral force offset ``fy_offset F_z`` [N], zero for a lifted wheel."""
         return self.fy_offset * np.maximum(np.asarray(fz, dtype=np.float64), 0.0)
 
+    def longitudinal_direction_factor(self, sx: ArrayLike) -> FloatArray | float:
+        """``1 + mu_x_asymmetry sign(S_x)``: the longitudinal friction of the slip's direction over ``mu_x``."""
+        if self.mu_x_asymmetry == 0.0:
+            return 1.0
+        return 1.0 + self.mu_x_asymmetry * np.sign(np.asarray(sx, dtype=np.float64))
+
     @property
     def is_dynamic(self) -> bool:
         """True when the tyre has speed-dependent friction (eq 30)."""
         return self.dynamic is not None
 
     def coefficients(
-        self, fz: ArrayLike, vsx: ArrayLike | None = None, vsy: ArrayLike | None = None
+        self, fz: ArrayLike, vsx: ArrayLike | None = None, vsy: ArrayLike | None = None, sx: ArrayLike | None = None
     ) -> BrushCoefficients:
         """Brush parameters at the given loads and sliding speeds.
 
@@ -182,6 +200,10 @@ class BrushTire:
             they are constant: the file's ``mu_x, mu_y``, or for a tyre with
             speed-dependent friction its static (peak) ``mu_sx, mu_sy``, the
             friction limit that a constant-friction model stands for.
+        sx : array_like, optional
+            Theoretical longitudinal slip (eq 1), or any slip of its sign: given, the
+            longitudinal coefficients are those of its direction (``mu_x_asymmetry``);
+            not given, the mean.
 
         Returns
         -------
@@ -193,6 +215,8 @@ class BrushTire:
         kx = _power_law(self.kx, load_ratio, self.kx_load_exponent)
         ky = _power_law(self.ky, load_ratio, self.ky_load_exponent)
         scale_x = _exponential(dfz, self.mu_x_load_sensitivity)
+        if sx is not None:
+            scale_x = scale_x * self.longitudinal_direction_factor(sx)
         scale_y = _exponential(dfz, self.mu_y_load_sensitivity)
         mu_dx = self.mu_x * scale_x
         mu_dy = self.mu_y * scale_y
@@ -235,6 +259,7 @@ _OPTIONAL_KEYS = (
     "mu_y_load_sensitivity",
     "alpha_offset",
     "fy_offset",
+    "mu_x_asymmetry",
     "v_nominal",
     "description",
 )

@@ -93,8 +93,8 @@ def combinator(
     reverse = np.asarray(tire.v_nominal if vx is None else vx) < 0
 
     def pure_fx(k: FloatArray) -> FloatArray:
-        c = tire.coefficients(fz, -k * speed, 0.0)  # V_sx = -kappa |V_cx|
         sx = theoretical_from_practical(k, 0.0, reverse).sx
+        c = tire.coefficients(fz, -k * speed, 0.0, sx=sx)  # V_sx = -kappa |V_cx|
         return brush_pure_force(sx, fz, c.kx, c.mu_x, c.mu_sx if tire.is_dynamic else None)
 
     def pure_fy(a: FloatArray) -> FloatArray:

@@ -174,7 +174,7 @@ def dugoff(
     fx, fy : ndarray
         Forces [N], ISO-W.
     """
-    c = tire.coefficients(fz)
+    c = tire.coefficients(fz, sx=kappa)  # kappa has the sign of S_x
     fx, fy = dugoff_forces(kappa, tire.shifted_alpha(alpha), fz, c.kx, c.ky, c.mu_x, c.mu_y, reverse=_reverse(tire, vx))
     return fx, fy + tire.fy_shift(fz)
 
@@ -203,7 +203,7 @@ def dugoff_modified(
     fx, fy : ndarray
         Forces [N], ISO-W.
     """
-    c = tire.coefficients(fz)
+    c = tire.coefficients(fz, sx=kappa)  # kappa has the sign of S_x
     fx, fy = modified_dugoff_forces(
         kappa, tire.shifted_alpha(alpha), fz, c.kx, c.ky, c.mu_sx, c.mu_sy, c.mu_dx, c.mu_dy, reverse=_reverse(tire, vx)
     )

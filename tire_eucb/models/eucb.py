@@ -175,7 +175,7 @@ def eucb(
     def kernel(kappa: FloatArray, alpha: FloatArray, fz: FloatArray, vx: FloatArray) -> tuple[FloatArray, FloatArray]:
         alpha = tire.shifted_alpha(alpha)
         slips = theoretical_from_practical(kappa, alpha, reverse=vx < 0)
-        c = tire.coefficients(fz)
+        c = tire.coefficients(fz, sx=slips.sx)
         fx, fy = _static_kernel(slips.sx, slips.sy, fz, c.kx, c.ky, c.mu_x, c.mu_y)
         return fx, fy + tire.fy_shift(fz)
 
@@ -213,7 +213,7 @@ def eucb_dynamic(
         alpha = tire.shifted_alpha(alpha)
         slips = theoretical_from_practical(kappa, alpha, reverse=vx < 0)
         vs = slip_velocities_from_practical(kappa, alpha, vx)
-        c = tire.coefficients(fz, vs.vsx, vs.vsy)
+        c = tire.coefficients(fz, vs.vsx, vs.vsy, sx=slips.sx)
         fx, fy = _dynamic_kernel(slips.sx, slips.sy, fz, c.kx, c.ky, c.mu_x, c.mu_y, c.mu_sx, c.mu_sy)
         return fx, fy + tire.fy_shift(fz)
 

@@ -52,7 +52,7 @@ def _reference(direction: str) -> Callable[[BrushTire, OperatingPoints], tuple[F
     def model(tire: BrushTire, p: OperatingPoints) -> tuple[FloatArray, FloatArray]:
         vx = np.asarray(tire.v_nominal if p.vx is None else p.vx)
         slips = theoretical_from_practical(p.kappa, tire.shifted_alpha(p.alpha), reverse=vx < 0)
-        c = tire.coefficients(p.fz)
+        c = tire.coefficients(p.fz, sx=slips.sx)
         fx, fy = reference_brush_forces(slips.sx, slips.sy, p.fz, c.kx, c.ky, c.mu_x, c.mu_y, direction)
         return fx, fy + tire.fy_shift(p.fz)
 

@@ -7,7 +7,8 @@ The EUCB tyre is identified from the true tyre's pure-slip curves in two stages.
    F_y(alpha) at kappa = 0 (:func:`mf_pure_fx`, :func:`mf_pure_fy`) at five loads
    0.4-1.6 times the vehicle's mean static wheel load (what the car's wheels see from
    hard braking to hard cornering), kappa and alpha up to 0.12 (about the peaks), at
-   20 m/s, with the lateral offsets (ply-steer, conicity). The nominal load of the result
+   20 m/s, with the offsets: the lateral ones (ply-steer, conicity) and the driving/braking
+   asymmetry of the longitudinal friction (the Magic Formula's S_Vx). The nominal load of the result
    is the mean static wheel load ``m g / 4``, so the file's mu_x, mu_y are the friction at
    the load the car puts on a wheel. Past the peak EUCB is flat and the Magic Formula
    falls; fitting that part costs 5-10 % of force below the peak.
@@ -37,8 +38,10 @@ tyre is within -12..+9 % of the truth for utilisation 0.4-1 of the peak at loads
 :mod:`tire_eucb.estimation.excitation`). In force, EUCB F_y is then within -2..+4 % of the
 Magic Formula's for alpha 0.02-0.08 rad and up to 8 % above it at the peak: there e ~ 1 and
 8 % of force is about 6 % of friction, whereas 1-2 % of force at u = 0.4 was 8-13 %. The
-identified mu_x, mu_y are about 0.9 and 1.08 of the Magic Formula's peak values at the
-nominal load. That is why the simulator's
+identified mu_x (the mean of driving and braking) and mu_y are 0.99 and 1.04 of the Magic
+Formula's peak values at the nominal load (driving 1.02, braking 0.97 of its peak in that
+direction; the symmetric fit's mu_x was 0.91 of the driving peak and 1.01 of the braking one).
+That is why the simulator's
 truth is expressed in the EUCB friction (:mod:`.truth_tire`). Deterministic (no noise,
 fixed starting values).
 """
@@ -210,7 +213,7 @@ def tire_header(tire: MagicFormulaTire, vehicle: VehicleParameters) -> str:
         f"EUCB tyre identified from {Path(tire.source).name} by tire_eucb.simulation.estimator_files:\n"
         f"fit_eucb on noise-free Magic Formula pure-slip curves at loads {', '.join(map(str, LOAD_FACTORS))} x "
         f"{nominal_load(vehicle):.1f} N,\n"
-        f"|kappa| <= {KAPPA_RANGE}, |alpha| <= {ALPHA_RANGE} rad, {SPEED} m/s, with the lateral offsets;\n"
+        f"|kappa| <= {KAPPA_RANGE}, |alpha| <= {ALPHA_RANGE} rad, {SPEED} m/s, with the offsets;\n"
         f"lateral refitted on friction-equivalent residuals, utilisation {FRICTION_BAND} to the peak.\n"
         f"Vehicle: {vehicle.description or vehicle.source}. Regenerate rather than edit\n"
         "(the shipped file: tire_eucb.simulation.run.regenerate_shipped_tire())."
