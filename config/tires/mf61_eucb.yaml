@@ -4,16 +4,16 @@
 # lateral refitted on friction-equivalent residuals, utilisation 0.4 to the peak.
 # Vehicle: mid-size passenger car, typical values. Regenerate rather than edit
 # (the shipped file: tire_eucb.simulation.run.regenerate_shipped_tire()).
-kx: 118231.80784358915
-ky: 90422.54916454111
-mu_x: 1.207221620190803
-mu_y: 1.133001397668898
+kx: 121922.07634119649
+ky: 90422.54918705043
+mu_x: 1.2067983389231316
+mu_y: 1.1330013970745323
 fz_nominal: 3677.4937499999996
-kx_load_exponent: 0.9999999999999999
-ky_load_exponent: 0.9380330434838449
-mu_x_load_sensitivity: -0.009358318221227499
-mu_y_load_sensitivity: -0.06346689354651534
-alpha_offset: 0.0012676400091758975
-fy_offset: 0.018554419184860015
-mu_x_asymmetry: 0.08287826691935915
+kx_load_exponent: 1.159179587693305
+ky_load_exponent: 0.9380330442347791
+mu_x_load_sensitivity: -0.047415615760648254
+mu_y_load_sensitivity: -0.06346689518422756
+alpha_offset: 0.0012676400137188785
+fy_offset: 0.018554419223032005
+mu_x_asymmetry: 0.08345135281450142
 description: "EUCB identified from the pure-slip curves of MagicFormula61_Parameters.tir"

@@ -43,7 +43,7 @@ def test_paper_sim_file_is_the_paper_tyre_with_exactly_the_core_keys() -> None:
         (CORE + "kz: 3\n", r"unknown key 'kz'"),
         (CORE.replace("mu_x: 1.0\n", ""), r"missing required key 'mu_x'"),
         (CORE + "mu_sx: 1.2\n", r"dynamic friction needs all of"),
-        (CORE + "kx_load_exponent: 1.5\n", r"'kx_load_exponent' must be in \[0, 1\]"),
+        (CORE + "kx_load_exponent: 1.6\n", r"'kx_load_exponent' must be in \[0, 1.5\]"),
         (CORE + "mu_x_load_sensitivity: 0.3\n", r"'mu_x_load_sensitivity' must be in \[-2, 0\]"),
         ("- just a list\n", r"expected a mapping"),
         ("kx: [1, 2\n", r"line \d+: not valid YAML"),

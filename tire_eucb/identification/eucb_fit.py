@@ -64,7 +64,7 @@ def channel_parameters(axis: str, dynamic: bool, offsets: bool) -> list[Paramete
     k = "kx" if axis == "x" else "ky"
     names = [
         Parameter(k, *_STIFFNESS_BOUNDS),
-        Parameter(f"{k}_load_exponent", 0.0, 1.0),
+        Parameter(f"{k}_load_exponent", 0.0, 1.5),
         Parameter(f"mu_{axis}", *_FRICTION_BOUNDS),
         Parameter(f"mu_{axis}_load_sensitivity", -2.0, 0.0),
     ]
@@ -185,7 +185,7 @@ def _start_values(
     key = "kx" if axis == "x" else "ky"
     start = {
         key: math.exp(log_k0),
-        f"{key}_load_exponent": float(np.clip(exponent, 0.0, 1.0)),
+        f"{key}_load_exponent": float(np.clip(exponent, 0.0, 1.5)),
         f"mu_{axis}": math.exp(log_mu0),
         f"mu_{axis}_load_sensitivity": float(np.clip(sensitivity, -2.0, 0.0)),
     }

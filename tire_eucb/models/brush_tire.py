@@ -12,11 +12,14 @@ Optional keys
     ``mu_x, mu_y`` are the dynamic (high sliding speed) values mu_dx, mu_dy, and the
     constant-friction models (eucb, the reference brush models, Dugoff) use the
     static ones, the friction limit.
-``kx_load_exponent, ky_load_exponent`` (default 0, range [0, 1])
-    Stiffness load dependence ``k(F_z) = k (F_z / F_z0)^n``: growth with load that
-    is at most linear. The brush model's ``k = 2 c a^2`` grows linearly with load
-    when the contact length ``2a`` grows as its square root (n = 1); measured
-    stiffnesses grow less than linearly and saturate at high load (n < 1).
+``kx_load_exponent, ky_load_exponent`` (default 0, range [0, 1.5])
+    Stiffness load dependence ``k(F_z) = k (F_z / F_z0)^n``. The brush model's
+    ``k = 2 c a^2`` grows linearly with load when the contact length ``2a`` grows as
+    its square root (n = 1). Measured cornering stiffnesses grow less than linearly and
+    saturate at high load (n < 1); longitudinal slip stiffnesses may grow faster, as the
+    contact patch lengthens faster than that at light loads: the shipped MF 6.1 file's
+    ``K_x = F_z (PKX1 + PKX2 dfz) exp(PKX3 dfz)`` (Pacejka 2012 (4.E15)) grows as
+    ``F_z^1.10`` to ``F_z^1.26`` from 1.5 to 5.9 kN.
 ``mu_x_load_sensitivity, mu_y_load_sensitivity`` (default 0, range [-2, 0])
     Friction load dependence ``mu(F_z) = mu exp(s dfz)``, ``dfz = (F_z - F_z0)/F_z0``:
     friction falls with load; to first order this is the Magic Formula's
@@ -154,7 +157,7 @@ class BrushTire:
         for key in positive:
             _require(self, key, getattr(self, key), lambda v: v > 0, "> 0")
         for key in ("kx_load_exponent", "ky_load_exponent"):
-            _require(self, key, getattr(self, key), lambda v: 0 <= v <= 1, "in [0, 1]")
+            _require(self, key, getattr(self, key), lambda v: 0 <= v <= 1.5, "in [0, 1.5]")
         for key in ("mu_x_load_sensitivity", "mu_y_load_sensitivity"):
             _require(self, key, getattr(self, key), lambda v: -2 <= v <= 0, "in [-2, 0]")
         _require(self, "alpha_offset", self.alpha_offset, lambda v: abs(v) <= 0.1, "in [-0.1, 0.1]")

@@ -29,8 +29,9 @@ the Magic Formula's own, from the similarity method (:mod:`.truth_tire`):
 ``F(s; lambda) = lambda F(s / lambda; 1)`` gives ``e = 1 - s F'(s) / F(s)`` at
 lambda = 1, a property of the measured curve, not of the model being fitted. The
 longitudinal channel keeps the force fit: its friction-equivalent refit was measured
-worse (``mu_step`` and ``brake_low_mu``: the Magic Formula's K_x grows as F_z^1.17,
-steeper than the brush's power law may, so the refit trades load against utilisation).
+worse (``mu_step`` and ``brake_low_mu``, measured while the brush's load exponent was
+bounded at 1: the Magic Formula's K_x grows as F_z^1.17, so the refit traded load against
+utilisation).
 
 With the refit, the friction a filter reads from a pure-slip point of the shipped MF 6.1
 tyre is within -12..+9 % of the truth for utilisation 0.4-1 of the peak at loads 0.4-1.3
