@@ -168,10 +168,15 @@ def theoretical_from_practical(kappa: ArrayLike, alpha: ArrayLike, reverse: Arra
     -------
     TheoreticalSlips
     """
+    return theoretical_from_tangent(kappa, np.tan(_as_float(alpha)), reverse)
+
+
+def theoretical_from_tangent(kappa: ArrayLike, tan_alpha: ArrayLike, reverse: ArrayLike = False) -> TheoreticalSlips:
+    """:func:`theoretical_from_practical` from ``tan(alpha)`` instead of alpha (a caller that has the tangent)."""
     kappa_a = _as_float(kappa)
     direction = np.where(reverse, -1.0, 1.0)
     rolling = np.maximum(np.abs(direction + kappa_a), KAPPA_LOCK_FLOOR)  # |V_r| / |V_cx|
-    return TheoreticalSlips(kappa_a / rolling, -np.tan(_as_float(alpha)) / rolling)  # eqs (1)-(2)
+    return TheoreticalSlips(kappa_a / rolling, -_as_float(tan_alpha) / rolling)  # eqs (1)-(2)
 
 
 def practical_from_theoretical(sx: ArrayLike, sy: ArrayLike) -> PracticalSlips:

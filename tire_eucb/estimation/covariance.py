@@ -60,5 +60,5 @@ def cap_variances(covariance: ArrayLike, max_variance: float) -> FloatArray:
         ``D P D`` with ``D = diag(min(1, sqrt(max_variance / P_ii)))``.
     """
     p = np.asarray(covariance, dtype=np.float64)
-    scale = np.sqrt(np.minimum(1.0, max_variance / np.diag(p)))
-    return p * np.outer(scale, scale)
+    scale = np.sqrt(np.minimum(1.0, max_variance / p.diagonal()))
+    return p * scale[:, None] * scale

@@ -68,5 +68,5 @@ def excitation(jacobian: ArrayLike, noise_covariance: ArrayLike) -> FloatArray:
         ``e_i``, shape (n_states,) [1 per unit mu].
     """
     j = np.asarray(jacobian)
-    variance = np.diag(np.asarray(noise_covariance))
+    variance = np.asarray(noise_covariance).diagonal()
     return np.sqrt(np.sum(j * j / variance[:, None], axis=0))

@@ -56,6 +56,9 @@ class VehicleMeasurement:
 
     def non_finite_field(self) -> str | None:
         """Name of the first field holding a NaN or infinite value, or None if all are finite."""
+        finite_sum = self.vx + self.vy + self.yaw_rate + self.ax + self.ay + sum(self.steer) + sum(self.wheel_speeds)
+        if math.isfinite(finite_sum) and (self.yaw_acceleration is None or math.isfinite(self.yaw_acceleration)):
+            return None  # one NaN or infinite term makes the sum non-finite (so does an overflow: then the search)
         for name in ("vx", "vy", "yaw_rate", "ax", "ay", "yaw_acceleration"):
             value = getattr(self, name)
             if value is not None and not math.isfinite(value):

@@ -9,7 +9,12 @@ the state and evaluates the force model, for all sigma points at once:
 
 ``a_x = (sum_i F_x,i + F_drag) / m``, ``a_y = sum_i F_y,i / m``,
 ``dr/dt = M_z / I_z``, with the wheel forces turned into the body frame
-(:mod:`tire_eucb.vehicle.forces`).
+(:mod:`tire_eucb.vehicle.forces`). At one step these are linear in the wheel-frame
+forces: ``a = F_x C_x + F_y C_y + (F_drag / m, 0, 0)`` with the (4, channels)
+matrices ``C_x``, ``C_y`` of the step's steer angles (``StepContext.to_channels``:
+``C_x = (cos d, sin d, sin d p_x - cos d p_y) / (m, m, I_z)``,
+``C_y = (-sin d, cos d, cos d p_x + sin d p_y) / (m, m, I_z)`` per wheel at
+``(p_x, p_y)``), so a prediction is two matrix products.
 
 The accelerometer measures specific force: the non-gravitational force over
 the mass, i.e. exactly the tyre and aerodynamic forces. So road grade and bank
@@ -38,9 +43,8 @@ each wheel by:
   wheels together (the errors add before they are squared);
 - a wheel's spin speed ``Omega``: ``dF_x = k_x R_e sigma_Omega / |V_cx|`` of that wheel only.
 
-Summed to the body (:func:`tire_eucb.vehicle.forces.body_forces`) and divided by the mass
-(inertia) this is a column ``d_j`` of channel errors per input j (the body forces
-written out as in :func:`tire_eucb.vehicle.forces.body_forces`, for speed); the inputs are
+Taken to the channels by ``C_x``, ``C_y`` (above) this is a column ``d_j`` of channel errors
+per input j; the inputs are
 independent, so their covariance is ``sum_j d_j d_j^T`` (the first-order propagation
 ``G Sigma G^T``). For the shipped car at 20 m/s, 0.02 m/s of v_x is ~0.2 m/s^2 of a_x: as
 much as the accelerometer's allowance. When the filter estimates the odometry's velocity errors as states (:mod:`.ukf`:
@@ -68,9 +72,9 @@ from numpy.typing import ArrayLike, NDArray
 from tire_eucb.estimation.force_models import ForceModel, eucb_force_model
 from tire_eucb.estimation.measurement import VehicleMeasurement
 from tire_eucb.estimation.state import StateLayout
-from tire_eucb.kinematics import V_LOW_DEFAULT, theoretical_from_practical
+from tire_eucb.kinematics import V_LOW_DEFAULT, theoretical_from_practical, theoretical_from_tangent
 from tire_eucb.models.brush_tire import BrushTire
-from tire_eucb.vehicle.forces import aerodynamic_drag, body_forces
+from tire_eucb.vehicle.forces import aerodynamic_drag
 from tire_eucb.vehicle.loads import wheel_loads
 from tire_eucb.vehicle.parameters import VehicleParameters
 from tire_eucb.vehicle.wheels import WheelKinematics, steer_angles, wheel_kinematics
@@ -108,6 +112,9 @@ class StepContext(NamedTuple):
     """The tyre's lateral force offset at the load [N]."""
     steer: FloatArray
     """Per-wheel steer angles [rad]."""
+    to_channels: FloatArray
+    """``(C_x, C_y)`` (module docstring), shape (2, 4, len(z)): each channel's change per newton
+    of each wheel's F_x and F_y in its wheel frame."""
     drag: float
     """Aerodynamic force along x [N]."""
     z: FloatArray
@@ -189,6 +196,7 @@ class MeasurementModel:
         fz = wheel_loads(self.vehicle, m.ax, m.ay)
         c = tire.coefficients(fz)
         z = np.array([m.ax, m.ay] + ([m.yaw_acceleration] if m.yaw_acceleration is not None else []))
+        to_channels = self.to_channels(steer, len(z))
         return StepContext(
             slips=slips,
             fz=fz,
@@ -198,11 +206,27 @@ class MeasurementModel:
             load_factor_y=c.mu_y / tire.mu_y,
             fy_offset=tire.fy_shift(fz),
             steer=steer,
+            to_channels=to_channels,
             drag=float(aerodynamic_drag(self.vehicle, m.vx)),
             z=z,
             velocity_slip=self.velocity_slip(slips, steer) if for_filter else None,
-            noise=self.input_noise(slips, c.kx, c.ky, steer, z) if for_filter else None,
+            noise=self.input_noise(slips, c.kx, c.ky, steer, to_channels, z) if for_filter else None,
         )
+
+    def to_channels(self, steer: FloatArray, n_channels: int) -> FloatArray:
+        """``(C_x, C_y)`` of the module docstring at these steer angles, shape (2, 4, n_channels)."""
+        cos_d, sin_d = np.cos(steer), np.sin(steer)
+        px, py = self._px, self._py
+        mass = self.vehicle.mass
+        # the body forces of tire_eucb.vehicle.forces: F_x,b = F_x cos d - F_y sin d, F_y,b = F_x sin d + F_y cos d,
+        # M_z = F_y,b p_x - F_x,b p_y
+        from_fx = [cos_d / mass, sin_d / mass]
+        from_fy = [-sin_d / mass, cos_d / mass]
+        if n_channels > Channel.YAW_ACCELERATION:
+            inertia = self.vehicle.yaw_inertia
+            from_fx.append((sin_d * px - cos_d * py) / inertia)
+            from_fy.append((cos_d * px + sin_d * py) / inertia)
+        return np.array([from_fx, from_fy]).transpose(0, 2, 1)
 
     def velocity_slip(self, slips: WheelKinematics, steer: FloatArray) -> FloatArray:
         """Change of (kappa, tan alpha) per unit error of the measured (v_x, v_y) (module docstring), (2, 2, 4)."""
@@ -213,7 +237,13 @@ class MeasurementModel:
         return np.array([[dk * cos_d, dk * sin_d], [-sin_d * inv_speed, cos_d * inv_speed]])
 
     def input_noise(
-        self, slips: WheelKinematics, kx: FloatArray, ky: FloatArray, steer: FloatArray, z: FloatArray
+        self,
+        slips: WheelKinematics,
+        kx: FloatArray,
+        ky: FloatArray,
+        steer: FloatArray,
+        to_channels: FloatArray,
+        z: FloatArray,
     ) -> FloatArray:
         """Covariance of the predicted channels due to the inputs' noise and the model's error (module docstring).
 
@@ -225,6 +255,8 @@ class MeasurementModel:
             Slip and cornering stiffness at the loads [N], [N/rad], shape (4,).
         steer : ndarray
             Per-wheel steer angles [rad], shape (4,).
+        to_channels : ndarray
+            ``(C_x, C_y)`` at these steer angles (:meth:`to_channels`).
         z : ndarray
             The measured channels.
 
@@ -242,19 +274,10 @@ class MeasurementModel:
         dvcy = np.array([-sv_x * sin_d, sv_y * cos_d, s_r * (cos_d * px + sin_d * py)])
         fx = -(kx * inv_speed) * dvcx
         fy = -(ky * inv_speed) * dvcy
-        fx_body, fy_body = cos_d * fx - sin_d * fy, sin_d * fx + cos_d * fy  # tire_eucb.vehicle.forces
+        body = fx @ to_channels[0] + fy @ to_channels[1]  # (input, channel)
         spin = kx * self._radii * s_omega * inv_speed  # one wheel's F_x error per spin-speed std
-        mass = self.vehicle.mass
-        rows = [
-            (fx_body.sum(axis=1) / mass, cos_d * spin / mass),
-            (fy_body.sum(axis=1) / mass, sin_d * spin / mass),
-        ]
-        if len(z) > Channel.YAW_ACCELERATION:
-            inertia = self.vehicle.yaw_inertia
-            rows.append(((fy_body @ px - fx_body @ py) / inertia, (px * sin_d - py * cos_d) * spin / inertia))
-        body = np.array([r[0] for r in rows])
-        wheels = np.array([r[1] for r in rows])
-        return body @ body.T + wheels @ wheels.T + np.diag(np.square(self.force_model_error * z))
+        wheels = spin[:, None] * to_channels[0]  # (wheel, channel)
+        return body.T @ body + wheels.T @ wheels + np.diag(np.square(self.force_model_error * z))
 
     def wheel_forces(self, states: ArrayLike, context: StepContext) -> tuple[FloatArray, FloatArray]:
         """Each wheel's tyre forces in its wheel frame for each friction state.
@@ -299,17 +322,13 @@ class MeasurementModel:
         """
         c = context
         if velocity_errors is not None and c.velocity_slip is not None:
-            e = np.asarray(velocity_errors, dtype=np.float64)[..., :, None]  # (..., 2, 1)
-            kappa = c.slips.kappa + np.sum(c.velocity_slip[0] * e, axis=-2)
-            tan_alpha = np.tan(c.slips.alpha) - np.sum(c.velocity_slip[1] * e, axis=-2)
-            alpha = np.arctan(tan_alpha)
-            theoretical = theoretical_from_practical(kappa, alpha, c.slips.reverse)
-            slips = c.slips._replace(kappa=kappa, alpha=alpha, sx=theoretical.sx, sy=theoretical.sy)
+            e = np.asarray(velocity_errors, dtype=np.float64)  # (..., 2)
+            kappa = c.slips.kappa + e @ c.velocity_slip[0]
+            tan_alpha = np.tan(c.slips.alpha) - e @ c.velocity_slip[1]
+            theoretical = theoretical_from_tangent(kappa, tan_alpha, c.slips.reverse)
+            slips = c.slips._replace(kappa=kappa, alpha=np.arctan(tan_alpha), sx=theoretical.sx, sy=theoretical.sy)
             context = c._replace(slips=slips)
         fx, fy = self.wheel_forces(states, context)
-        total = body_forces(self.vehicle, fx, fy, c.steer)
-        mass = self.vehicle.mass
-        channels = [(total.fx + c.drag) / mass, total.fy / mass]
-        if len(c.z) > Channel.YAW_ACCELERATION:
-            channels.append(total.mz / self.vehicle.yaw_inertia)
-        return np.stack(channels, axis=-1)
+        predicted = fx @ c.to_channels[0] + fy @ c.to_channels[1]
+        predicted[..., Channel.AX] += c.drag / self.vehicle.mass
+        return predicted

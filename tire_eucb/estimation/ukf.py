@@ -177,6 +177,7 @@ class FrictionEstimator:
         initial = np.zeros(n)
         initial[:n_mu] = np.clip(PRIOR_MU if s.initial_mu is None else s.initial_mu, s.mu_min, s.mu_max)
         self._initial_x = initial
+        self._is_velocity_error = np.arange(n) >= n_mu
         self._caps = np.full(n, s.initial_std**2)
         self._prior_relative_variance = self._caps[:n_mu] / initial[:n_mu] ** 2  # rule 5's w
         self._initial_p = np.zeros((n, n))
@@ -211,7 +212,7 @@ class FrictionEstimator:
     @property
     def std(self) -> FloatArray:
         """Current standard deviation per state [-]."""
-        return np.sqrt(np.diag(self._ukf.P)[: self._n_mu])
+        return np.sqrt(self._ukf.P.diagonal()[: self._n_mu])
 
     @property
     def velocity_error(self) -> FloatArray:
@@ -294,14 +295,13 @@ class FrictionEstimator:
         p = ukf.P
         if self._velocity_states:
             phi = math.exp(-dt / s.velocity_correlation)
-            decay = np.ones(len(ukf.x))
-            decay[n_mu:] = phi
+            decay = np.where(self._is_velocity_error, phi, 1.0)
             ukf.x = ukf.x * decay
-            p = p * np.outer(decay, decay)
-            q[n_mu:, n_mu:] = np.diag(self._caps[n_mu:] * (1.0 - phi * phi))
+            p = p * decay[:, None] * decay
+            q[self._is_velocity_error, self._is_velocity_error] = self._caps[n_mu:] * (1.0 - phi * phi)
         ukf.Q = q
         p = p + q
-        if np.any(np.diag(p) > self._caps * (1.0 + CAP_TOLERANCE)):
+        if (p.diagonal() > self._caps * (1.0 + CAP_TOLERANCE)).any():
             p = cap_variances(p, self._caps)
         self._draw_sigma_points(p)
         ukf.x_prior, ukf.P_prior = ukf.x.copy(), ukf.P.copy()
@@ -323,14 +323,14 @@ class FrictionEstimator:
             u = np.linalg.cholesky(self._sigma_scale * p).T
         ukf.P = p
         x = ukf.x
-        ukf.sigmas_f = np.vstack((x, x + u, x - u))
+        ukf.sigmas_f = np.concatenate((x[None], x + u, x - u))
 
     def _innovation(self, context: StepContext) -> _Innovation | None:
         ukf, s = self._ukf, self.settings
         sigmas, n_mu = ukf.sigmas_f, self._n_mu
         errors = sigmas[:, n_mu:] if self._velocity_states else None
         predicted = self.model.predict(np.clip(sigmas[:, :n_mu], s.mu_min, s.mu_max), context, errors)
-        if not np.all(np.isfinite(predicted)):
+        if not np.isfinite(predicted).all():
             return None
         r = self._noise[len(context.z)]
         if context.noise is not None:
@@ -398,7 +398,7 @@ class FrictionEstimator:
         ``w`` is the share of its prior relative variance the state has left,
         ``(P_jj / mu_j^2) / (P0_jj / mu0_j^2)``, capped at 1.
         """
-        relative_variance = np.diag(self._ukf.P)[unobserved] / before[unobserved] ** 2
+        relative_variance = self._ukf.P.diagonal()[unobserved] / before[unobserved] ** 2
         weight = np.minimum(1.0, relative_variance / self._prior_relative_variance[unobserved])
         return np.exp(weight * road_change(self.layout, before, after, observed)[unobserved])
 
