@@ -36,6 +36,7 @@ from rosbags.rosbag2 import Reader
 from rosbags.rosbag2.errors import ReaderError
 from rosbags.rosbag2.storage_mcap import McapReader
 
+from tire_eucb.bag.input_cdr import decode_input
 from tire_eucb.bag.messages import (
     IMU,
     JOINT_STATE,
@@ -155,6 +156,26 @@ def parse_topic_remaps(items: Sequence[str]) -> dict[str, str]:
 
 def _stamp_ns(header: Any) -> int:
     return int(header.stamp.sec) * 1_000_000_000 + int(header.stamp.nanosec)
+
+
+def _decode(role: str, raw: bytes | memoryview, msgtype: str) -> tuple[int, RecordValue, str] | None:
+    """(stamp [ns], converted value, child_frame_id) of a message, None if it does not deserialise.
+
+    An input message is read straight from its bytes (:mod:`.input_cdr`); what that refuses,
+    and the truth topics, go through rosbags.
+    """
+    if role in INPUT_ROLES:
+        try:
+            value, stamp_ns, child = decode_input(raw, msgtype)
+        except ValueError:
+            pass
+        else:
+            return stamp_ns, value, child
+    try:
+        msg = TYPESTORE.deserialize_cdr(raw, msgtype)
+        return _stamp_ns(msg.header), _convert(role, msg), msg.child_frame_id if role == "odom" else ""
+    except Exception:  # a corrupt message is skipped, whatever the decoder raised
+        return None
 
 
 def _convert(role: str, msg: Any) -> RecordValue:
@@ -333,16 +354,13 @@ class BagReader:
         try:
             for conn, log_time, raw in self._storage.messages(wanted):
                 role = role_of[conn.id]
-                try:
-                    msg = TYPESTORE.deserialize_cdr(raw, conn.msgtype)
-                    value = _convert(role, msg)
-                    stamp_ns = _stamp_ns(msg.header)
-                except Exception:  # a corrupt message is skipped, whatever the decoder raised
+                decoded = _decode(role, raw, conn.msgtype)
+                if decoded is None:
                     self.undecodable[conn.topic] += 1
                     continue
                 self.counts[role] += 1
                 last_log = log_time
-                yield BagRecord(log_time, role, stamp_ns, value, msg.child_frame_id if role == "odom" else "")
+                yield BagRecord(log_time, role, *decoded)
         except Exception as err:  # a corrupt storage ends the readable part
             self.stopped = (
                 f"{self.path}: unreadable after log time {last_log * 1e-9:.3f} s "

@@ -23,6 +23,10 @@ REPORT_PNG = "report.png"
 
 _COLOURS = ("tab:blue", "tab:orange", "tab:green", "tab:red")
 
+MARGINS = {"left": 0.08, "right": 0.985, "bottom": 0.035, "top": 0.965, "hspace": 0.08}
+"""Fixed margins of the 11 x 16 inch figure, room for the y labels and the x label; a third of
+the drawing time went to ``tight_layout`` measuring them (it draws the figure once more)."""
+
 
 def _band(ax: Axes, series: BinnedSeries, name: str, label: str, colour: str, scale: float = 1.0) -> None:
     t, lo, hi, mean = series.arrays()
@@ -84,6 +88,6 @@ def draw_report(path: Path, series: Mapping[str, BinnedSeries], title: str) -> N
         if ax.get_legend_handles_labels()[0]:
             ax.legend(loc="upper right", fontsize=7, ncol=4)
     axes[-1].set_xlabel("time since the first input stamp [s]")
-    fig.tight_layout()
+    fig.subplots_adjust(**MARGINS)
     fig.savefig(path, dpi=90)
     plt.close(fig)

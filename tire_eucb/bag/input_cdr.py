@@ -1,0 +1,191 @@
+"""The three input messages decoded straight from their CDR bytes, only the fields the pipeline uses.
+
+rosbags' ``deserialize_cdr`` builds every field of a message as a Python object: a
+JointState's names and effort array, an Odometry's pose and two 36-element
+covariances. Measured on the replay benchmark's bag, that is three quarters of the
+reader's time. These decoders read the stamp and the used numbers at their offsets
+and step over the rest.
+
+The format is the rosbag2 default, XCDR1 (OMG DDS-XTYPES 1.3, sec. 7.4.3): a 4-byte
+encapsulation header (``00 01`` little-endian, ``00 00`` big-endian, then two option
+bytes), then the fields in declaration order, each aligned to its own size counted
+from the end of that header (8 for a double); a string is its uint32 length, NUL
+included, and the bytes; a sequence its uint32 count and the elements, aligned to
+the element only when there is one. :func:`decode_input` accepts exactly what
+rosbags does: the same encapsulations, a string's length within the buffer and its
+NUL terminator, UTF-8 names, and at most 7 bytes of padding after the last field.
+Anything else raises :class:`ValueError`, and the reader then asks rosbags
+(:meth:`~tire_eucb.bag.reader.BagReader.records`), so that a message these decoders
+refuse is treated exactly as before they existed.
+"""
+
+from __future__ import annotations
+
+import struct
+from collections.abc import Callable
+
+from tire_eucb.bag.messages import IMU, JOINT_STATE, ODOMETRY, TYPESTORE
+from tire_eucb.pipeline.inputs import ImuInput, JointStateInput, OdometryInput
+
+BODY = 4
+"""Bytes of the encapsulation header; alignment counts from here."""
+
+_U32 = {"<": struct.Struct("<I"), ">": struct.Struct(">I")}
+_STAMP = {"<": struct.Struct("<iI"), ">": struct.Struct(">iI")}
+_DOUBLE = {"<": struct.Struct("<d"), ">": struct.Struct(">d")}
+
+IMU_DOUBLES = 4 + 9 + 3 + 9 + 3 + 9
+"""orientation, its covariance, angular_velocity, its covariance, linear_acceleration, its covariance."""
+ODOMETRY_DOUBLES = 3 + 4 + 36 + 3 + 3 + 36
+"""pose.pose (position, orientation), pose.covariance, twist.twist (linear, angular), twist.covariance."""
+_USED = {IMU: (15, 25, 26), ODOMETRY: (43, 44, 48)}
+"""Index among the message's doubles of the used values: angular_velocity.z, linear_acceleration.x and .y
+of an Imu; twist.twist.linear.x, .y and angular.z of an Odometry."""
+
+Decoded = tuple[JointStateInput | OdometryInput | ImuInput, int, str]
+"""The pipeline input, ``header.stamp`` in ns, and ``child_frame_id`` (odometry; else empty)."""
+
+
+def decode_input(raw: bytes | memoryview, msgtype: str) -> Decoded:
+    """Decode a JointState, Odometry or Imu message (module docstring).
+
+    Parameters
+    ----------
+    raw : bytes or memoryview
+        The serialised message, encapsulation header included.
+    msgtype : str
+        Its ROS type name (:data:`~tire_eucb.bag.messages.JOINT_STATE` ...).
+
+    Returns
+    -------
+    Decoded
+
+    Raises
+    ------
+    ValueError
+        On anything this decoder does not read as rosbags would (a buffer too short
+        for a field included; ``UnicodeDecodeError`` is a ValueError too).
+    """
+    try:
+        return _DECODERS[msgtype](raw)
+    except struct.error as err:
+        raise ValueError(f"message too short: {err}") from None
+
+
+def _order(raw: bytes | memoryview) -> str:
+    if len(raw) < BODY or raw[0] != 0 or raw[1] not in (0, 1):
+        raise ValueError("not an XCDR1 encapsulation")
+    return "<" if raw[1] else ">"
+
+
+def _align(pos: int, size: int) -> int:
+    return pos + (-(pos - BODY) % size)
+
+
+def _string(raw: bytes | memoryview, pos: int, order: str) -> tuple[str, int]:
+    """A string at ``pos`` (already aligned) and the position after it."""
+    (length,) = _U32[order].unpack_from(raw, pos)
+    end = pos + 4 + length
+    if length < 1 or end > len(raw) or raw[end - 1] != 0:
+        raise ValueError(f"bad string of length {length} at {pos}")
+    return bytes(raw[pos + 4 : end - 1]).decode(), end
+
+
+def _header(raw: bytes | memoryview, order: str) -> tuple[int, float, int]:
+    """``header.stamp`` in ns and in seconds (as the reader's ``header_seconds``), and the position after frame_id."""
+    sec, nanosec = _STAMP[order].unpack_from(raw, BODY)
+    _, pos = _string(raw, BODY + 8, order)
+    return sec * 1_000_000_000 + nanosec, sec + 1e-9 * nanosec, pos
+
+
+def _doubles(raw: bytes | memoryview, pos: int, order: str) -> tuple[tuple[float, ...], int]:
+    """A sequence of doubles at ``pos`` and the position after it."""
+    pos = _align(pos, 4)
+    (count,) = _U32[order].unpack_from(raw, pos)
+    pos += 4
+    if count > TYPESTORE.max_sequence_length:
+        raise ValueError(f"sequence of {count} doubles longer than rosbags reads")
+    if count == 0:
+        return (), pos
+    pos = _align(pos, 8)
+    if pos + 8 * count > len(raw):
+        raise ValueError(f"sequence of {count} doubles past the end")
+    return struct.unpack_from(f"{order}{count}d", raw, pos), pos + 8 * count
+
+
+def _finish(raw: bytes | memoryview, pos: int) -> None:
+    if pos + 3 < len(raw):  # rosbags' size check: only the last field's padding may follow
+        raise ValueError(f"{len(raw) - pos} bytes after the message")
+
+
+class _NameBlock:
+    """The last JointState's ``name`` field, as bytes and decoded.
+
+    A joint_states stream repeats its names in every message: when the bytes at the
+    field's (4-aligned) start are those of the last message's field, they decode to the
+    same names (the field delimits itself), so they are compared instead of decoded.
+    """
+
+    raw = b""
+    names: tuple[str, ...] = ()
+    order = ""
+
+
+def _names(raw: bytes | memoryview, pos: int, order: str) -> tuple[tuple[str, ...], int]:
+    """The ``name`` field at ``pos`` (4-aligned) and the position after it."""
+    last = _NameBlock
+    size = len(last.raw)
+    if size and order == last.order and raw[pos : pos + size] == last.raw:
+        return last.names, pos + size
+    (count,) = _U32[order].unpack_from(raw, pos)
+    end = pos + 4
+    if end + 5 * count > len(raw) or count > TYPESTORE.max_sequence_length:
+        raise ValueError(f"{count} names past the end")
+    names = []
+    for _ in range(count):
+        name, end = _string(raw, _align(end, 4), order)
+        names.append(name)
+    last.raw, last.names, last.order = bytes(raw[pos:end]), tuple(names), order
+    return last.names, end
+
+
+def _joint_state(raw: bytes | memoryview) -> Decoded:
+    order = _order(raw)
+    stamp_ns, stamp, pos = _header(raw, order)
+    names, pos = _names(raw, _align(pos, 4), order)
+    positions, pos = _doubles(raw, pos, order)
+    velocities, pos = _doubles(raw, pos, order)
+    _, pos = _doubles(raw, pos, order)  # effort
+    _finish(raw, pos)
+    return JointStateInput(stamp, names, positions, velocities), stamp_ns, ""
+
+
+def _fixed(msgtype: str, count: int, with_child_frame: bool) -> Callable[[bytes | memoryview], Decoded]:
+    """The decoder of a message that is a header, for odometry a child_frame_id, then ``count`` doubles."""
+    used = _USED[msgtype]
+
+    def decode(raw: bytes | memoryview) -> Decoded:
+        order = _order(raw)
+        stamp_ns, stamp, pos = _header(raw, order)
+        child = ""
+        if with_child_frame:
+            child, pos = _string(raw, _align(pos, 4), order)
+        pos = _align(pos, 8)
+        double = _DOUBLE[order]
+        end = pos + 8 * count
+        if end > len(raw):
+            raise ValueError("message shorter than its fields")
+        _finish(raw, end)
+        a, b, c = (double.unpack_from(raw, pos + 8 * i)[0] for i in used)
+        if msgtype == IMU:  # (angular_velocity.z, linear_acceleration.x, .y)
+            return ImuInput(stamp, b, c, a), stamp_ns, child
+        return OdometryInput(stamp, a, b, c), stamp_ns, child
+
+    return decode
+
+
+_DECODERS: dict[str, Callable[[bytes | memoryview], Decoded]] = {
+    JOINT_STATE: _joint_state,
+    IMU: _fixed(IMU, IMU_DOUBLES, with_child_frame=False),
+    ODOMETRY: _fixed(ODOMETRY, ODOMETRY_DOUBLES, with_child_frame=True),
+}
