@@ -21,8 +21,10 @@ the mass, i.e. exactly the tyre and aerodynamic forces. So road grade and bank
 do not enter this balance (only the loads, by their cosine, neglected).
 
 Each wheel's friction is the state value times the tyre's load factor
-``mu(F_z)/mu(F_z0)`` (the file's ``mu_*_load_sensitivity``); a state is thus
-the friction coefficient at the tyre's nominal load. A tyre file with
+``mu(F_z)/mu(F_z0)`` (the file's ``mu_*_load_sensitivity``) and, longitudinally,
+its direction factor ``1 +- mu_x_asymmetry`` (driving or braking, by the sign of the
+wheel's S_x at each sigma point); a state is thus the friction coefficient at the
+tyre's nominal load, mu_x the mean of driving and braking. A tyre file with
 speed-dependent friction is used with its dynamic (sliding) coefficients.
 
 Noise of the step (:meth:`MeasurementModel.prepare`, ``StepContext.noise``): the

@@ -155,7 +155,9 @@ def eucb(
     ----------
     tire : BrushTire
         Tyre parameters; constant friction (``mu_x, mu_y``, or the static
-        values of a tyre with speed-dependent friction). Its lateral offsets apply.
+        values of a tyre with speed-dependent friction). Its lateral offsets apply,
+        and its longitudinal friction is that of the slip's direction
+        (``mu_x_asymmetry``, :mod:`tire_eucb.models.brush_tire`).
     kappa : array_like
         Practical slip ratio [-] (eq 2).
     alpha : array_like
