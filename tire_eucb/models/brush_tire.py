@@ -31,14 +31,16 @@ Optional keys
     ``alpha + alpha_offset`` and add ``fy_offset F_z`` to F_y, so that a free-rolling
     tyre at zero slip angle carries a residual lateral force.
 ``mu_x_asymmetry`` [-] (default 0, magnitude at most 0.5)
-    Driving and braking friction differ: a positive (driving) F_x slides at
-    ``(1 + mu_x_asymmetry) mu_x``, a negative (braking) one at ``(1 - mu_x_asymmetry) mu_x``,
-    so ``mu_x`` is their mean. This is the Magic Formula's vertical shift
-    ``S_Vx = F_z PVX1 LMUX'`` (Pacejka 2012 (4.E18)), which lifts both peaks of F_x0 by the
-    same force, ``D + S_Vx`` driving and ``-D + S_Vx`` braking, and scales with friction
-    (``LMUX'``), so ``mu_x_asymmetry = S_Vx / D`` is one number at every friction. Both
-    parts of a combined-slip force use the friction of the direction of its ``S_x``;
-    at ``S_x = 0`` the longitudinal force is zero either way, so the force is continuous.
+    Driving and braking friction differ: a positive F_x (driving forwards, braking in
+    reverse) slides at ``(1 + mu_x_asymmetry) mu_x``, a negative one at
+    ``(1 - mu_x_asymmetry) mu_x``, so ``mu_x`` is their mean. This is what the Magic
+    Formula's vertical shift ``S_Vx = F_z PVX1 LMUX'`` (Pacejka 2012 (4.E18)) does: it lifts
+    both peaks of F_x0 by the same force, ``D + S_Vx`` and ``-D + S_Vx``, whatever the
+    direction of travel, and scales with friction (``LMUX'``), so that one number holds at
+    every friction. (A fit to MF curves finds more than ``S_Vx / D``: the number also takes
+    up the MF's curvature asymmetry, PEX4.) Both parts of a combined-slip force use the
+    friction of the direction of its ``S_x``; at ``S_x = 0`` the longitudinal force is zero
+    either way, so the force is continuous.
 ``v_nominal`` (default 16.7 m/s, MF-Tyre's usual LONGVL)
     Wheel-centre speed used when an input gives none (sliding speed of eq 30).
 ``description``
