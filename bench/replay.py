@@ -7,6 +7,7 @@ that even the one-hour bag is written in bounded memory. Measured in the same
 run on the same bag:
 
 - ``raw``: rosbags read plus ``deserialize_cdr`` of every message, nothing else;
+- the same read with the replay's own decoder of the inputs (:mod:`tire_eucb.bag.input_cdr`);
 - ``replay``: :func:`tire_eucb.replay.run.replay_bag` (read, pipeline with the UKF at
   100 Hz, results.mcap, CSVs, summary and report);
 - ``replay`` with the filter at 1 Hz instead of 100 Hz: the rest of the replay (reading, forces,
@@ -39,6 +40,7 @@ sys.path.insert(0, str(ROOT))
 
 from rosbags.rosbag2 import Reader, StoragePlugin, Writer  # noqa: E402
 
+from tire_eucb.bag.input_cdr import decode_input  # noqa: E402
 from tire_eucb.bag.messages import IMU, JOINT_STATE, ODOMETRY, TYPESTORE, imu, joint_state, odometry  # noqa: E402
 from tire_eucb.package_files import shipped_file  # noqa: E402
 from tire_eucb.pipeline.parameters import write_params_file  # noqa: E402
@@ -84,13 +86,15 @@ def write_drive_bag(path: Path, seconds: float) -> None:
                 writer.write(conns[msgtype], log, TYPESTORE.serialize_cdr(msg, msgtype))
 
 
-def raw_read_seconds(bag: Path) -> tuple[int, float]:
-    """Messages read and deserialised, and the wall time it took."""
+def raw_read_seconds(
+    bag: Path, decode: Callable[[bytes, str], object] = TYPESTORE.deserialize_cdr
+) -> tuple[int, float]:
+    """Messages read and decoded by ``decode`` (default rosbags'), and the wall time it took."""
     start = time.perf_counter()
     n = 0
     with Reader(bag) as reader:
         for conn, _, raw in reader.messages():
-            TYPESTORE.deserialize_cdr(raw, conn.msgtype)
+            decode(raw, conn.msgtype)
             n += 1
     return n, time.perf_counter() - start
 
@@ -151,10 +155,12 @@ def replay(quick: bool, emit: Emit = emit) -> None:
         bag = folder / "drive"
         write_drive_bag(bag, rate_seconds)
         n, raw = raw_read_seconds(bag)
+        _, own = raw_read_seconds(bag, decode_input)
         wall = replay_seconds(bag, folder / "out", params)
         emit("replay_bag_seconds", rate_seconds, "s of 100 Hz four-wheel bag")
         emit("raw_read_deserialise_rate", round(n / raw), "messages/s")
         emit("raw_read_deserialise_real_time_factor", round(rate_seconds / raw, 1), "x real time")
+        emit("raw_read_input_decoder_real_time_factor", round(rate_seconds / own, 1), "x real time (bag/input_cdr.py)")
         emit("replay_real_time_factor", round(rate_seconds / wall, 1), "x real time (goal >= 50)")
         emit("replay_over_raw_read_ratio", round(raw / wall, 3), "replay speed / raw read speed")
         slow_filter = folder / "params_filter_1hz.yaml"
