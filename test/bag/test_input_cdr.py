@@ -139,6 +139,8 @@ def test_refuses_other_encapsulations() -> None:
     raw = bytearray(TYPESTORE.serialize_cdr(msg, IMU))
     value, ns, _ = decode_input(bytes(raw), IMU)
     assert (value.ax, value.ay, value.yaw_rate, ns) == (1.0, 2.0, 0.1, 1)
+    with pytest.raises(ValueError, match="no decoder"):
+        decode_input(bytes(raw), "sensor_msgs/msg/MagneticField")
     raw[1] = 0x07  # XCDR2 little-endian
     with pytest.raises(ValueError, match="XCDR1"):
         decode_input(bytes(raw), IMU)

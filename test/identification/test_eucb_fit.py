@@ -115,6 +115,14 @@ def test_recovers_longitudinal_asymmetry() -> None:
     dense, _ = sweeps(truth, n=1201)
     braking = dense.select(np.flatnonzero(dense.kappa <= 0))
     assert fit_eucb(braking, lat, offsets=True, fz_nominal=4000.0).tire.mu_x_asymmetry == 0.0
+    # nor can a few braking points in the linear range: with noise they once pulled the braking
+    # friction to 0.45-0.67 of the truth; now the fit stays symmetric and finds the mean friction
+    for seed in range(3):
+        noisy, _ = sweeps(TRUTH, noise=0.01, seed=seed, n=1201)
+        short = noisy.select(np.flatnonzero(noisy.kappa >= -0.003))
+        fit = fit_eucb(short, lat, offsets=True, fz_nominal=4000.0)
+        assert fit.tire.mu_x_asymmetry == 0.0 and "mu_x_asymmetry" not in fit.channels[0].start
+        assert fit.tire.mu_x == pytest.approx(TRUTH.mu_x, rel=0.01)
 
 
 def test_default_nominal_load_is_a_data_level() -> None:

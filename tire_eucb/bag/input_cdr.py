@@ -13,7 +13,7 @@ from the end of that header (8 for a double); a string is its uint32 length, NUL
 included, and the bytes; a sequence its uint32 count and the elements, aligned to
 the element only when there is one. :func:`decode_input` accepts exactly what
 rosbags does: the same encapsulations, a string's length within the buffer and its
-NUL terminator, UTF-8 names, and at most 7 bytes of padding after the last field.
+NUL terminator, UTF-8 names, and at most 3 bytes of padding after the last field.
 Anything else raises :class:`ValueError`, and the reader then asks rosbags
 (:meth:`~tire_eucb.bag.reader.BagReader.records`), so that a message these decoders
 refuse is treated exactly as before they existed.
@@ -66,8 +66,11 @@ def decode_input(raw: bytes | memoryview, msgtype: str) -> Decoded:
         On anything this decoder does not read as rosbags would (a buffer too short
         for a field included; ``UnicodeDecodeError`` is a ValueError too).
     """
+    decoder = _DECODERS.get(msgtype)
+    if decoder is None:
+        raise ValueError(f"no decoder for {msgtype}")
     try:
-        return _DECODERS[msgtype](raw)
+        return decoder(raw)
     except struct.error as err:
         raise ValueError(f"message too short: {err}") from None
 
@@ -119,34 +122,33 @@ def _finish(raw: bytes | memoryview, pos: int) -> None:
 
 
 class _NameBlock:
-    """The last JointState's ``name`` field, as bytes and decoded.
+    """The last JointState's ``name`` field: (its bytes, the names, the byte order).
 
     A joint_states stream repeats its names in every message: when the bytes at the
     field's (4-aligned) start are those of the last message's field, they decode to the
     same names (the field delimits itself), so they are compared instead of decoded.
+    Replaced in one assignment, so a reader in another thread sees one field or the other.
     """
 
-    raw = b""
-    names: tuple[str, ...] = ()
-    order = ""
+    last: tuple[bytes, tuple[str, ...], str] = (b"", (), "")
 
 
 def _names(raw: bytes | memoryview, pos: int, order: str) -> tuple[tuple[str, ...], int]:
     """The ``name`` field at ``pos`` (4-aligned) and the position after it."""
-    last = _NameBlock
-    size = len(last.raw)
-    if size and order == last.order and raw[pos : pos + size] == last.raw:
-        return last.names, pos + size
+    block, names, block_order = _NameBlock.last
+    size = len(block)
+    if size and order == block_order and raw[pos : pos + size] == block:
+        return names, pos + size
     (count,) = _U32[order].unpack_from(raw, pos)
     end = pos + 4
     if end + 5 * count > len(raw) or count > TYPESTORE.max_sequence_length:
         raise ValueError(f"{count} names past the end")
-    names = []
+    decoded = []
     for _ in range(count):
         name, end = _string(raw, _align(end, 4), order)
-        names.append(name)
-    last.raw, last.names, last.order = bytes(raw[pos:end]), tuple(names), order
-    return last.names, end
+        decoded.append(name)
+    _NameBlock.last = (bytes(raw[pos:end]), tuple(decoded), order)
+    return _NameBlock.last[1], end
 
 
 def _joint_state(raw: bytes | memoryview) -> Decoded:

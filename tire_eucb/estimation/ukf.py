@@ -297,7 +297,7 @@ class FrictionEstimator:
             phi = math.exp(-dt / s.velocity_correlation)
             decay = np.where(self._is_velocity_error, phi, 1.0)
             ukf.x = ukf.x * decay
-            p = p * decay[:, None] * decay
+            p = p * np.outer(decay, decay)
             q[self._is_velocity_error, self._is_velocity_error] = self._caps[n_mu:] * (1.0 - phi * phi)
         ukf.Q = q
         p = p + q

@@ -45,6 +45,12 @@ LOSS = "soft_l1"
 ROBUST_SCALE = 0.02
 """Soft-L1 scale of the normalised residual (F/F_z), about the scatter of rig data [-]."""
 
+ASYMMETRY_SIDE_SHARE = 0.6
+"""Smallest peak ``|F_x/F_z|`` of one slip direction of a load level, as a share of the other
+direction's, for the level to tell the friction asymmetry [-]. Points that stop in the linear
+range say nothing of that direction's friction; 0.6 admits asymmetries up to 0.25, about three
+times the Magic Formula files' (``PVX1 / PDX1``)."""
+
 
 @dataclass(frozen=True)
 class Parameter:
@@ -161,12 +167,14 @@ def _start_values(
         here = index == i
         s, f, z = theoretical[here], sign * force[here], fz[here]
         peak = np.max(np.abs(f / z))
-        if np.any(s > 0) and np.any(s < 0):  # both directions: (peak+ - peak-) / (peak+ + peak-)
-            up, down = np.max(f[s > 0] / z[s > 0]), -np.min(f[s < 0] / z[s < 0])
-            asymmetry.append(float((up - down) / (up + down)) if up + down > 0 else 0.0)
         small = np.abs(f / z) < 0.3 * peak  # the linear range, well before the peak
         if np.count_nonzero(small) < 3 or peak <= 0:
             continue
+        sides = _direction_peaks(s, f / z) if axis == "x" else None
+        if sides is not None:  # mean friction and asymmetry from the two peaks
+            up, down = sides
+            asymmetry.append((up - down) / (up + down))
+            peak = 0.5 * (up + down)
         stiffness.append(float(np.sum(s[small] * f[small]) / max(np.sum(s[small] ** 2), 1e-300)))
         friction.append(float(peak))
         largest = np.abs(s) >= np.quantile(np.abs(s), 0.9)
@@ -189,14 +197,27 @@ def _start_values(
         f"mu_{axis}": math.exp(log_mu0),
         f"mu_{axis}_load_sensitivity": float(np.clip(sensitivity, -2.0, 0.0)),
     }
-    if axis == "x":
-        start["mu_x_asymmetry"] = float(np.clip(np.median(asymmetry), -0.5, 0.5)) if asymmetry else 0.0
+    if asymmetry:  # absent: no level reached its peak in both directions, the asymmetry is not fitted
+        start["mu_x_asymmetry"] = float(np.clip(np.median(asymmetry), -0.5, 0.5))
     if dynamic:  # the peak is the static friction, the far tail the dynamic one
         start[f"mu_s{axis}"] = start[f"mu_{axis}"]
         start[f"mu_{axis}"] = float(min(np.median(tail), 0.98 * start[f"mu_s{axis}"]))
         start[f"h_{axis}"] = 1.0
         start[f"v_m{axis}"] = 3.0
     return start
+
+
+def _direction_peaks(s: FloatArray, utilisation: FloatArray) -> tuple[float, float] | None:
+    """Peak ``F/F_z`` of positive and of negative slip at one level; None unless both count.
+
+    Both count when the smaller is at least :data:`ASYMMETRY_SIDE_SHARE` of the larger.
+    """
+    if not (np.any(s > 0) and np.any(s < 0)):
+        return None
+    up, down = float(np.max(utilisation[s > 0])), float(-np.min(utilisation[s < 0]))
+    if min(up, down) < ASYMMETRY_SIDE_SHARE * max(up, down):
+        return None
+    return up, down
 
 
 def _fit_channel(
@@ -209,10 +230,12 @@ def _fit_channel(
     slip = points.kappa if axis == "x" else points.alpha
     force = points.fx if axis == "x" else points.fy
     fz, vx = points.fz, points.vx
-    parameters = channel_parameters(axis, dynamic, offsets)
-    if not (np.any(slip > 0) and np.any(slip < 0)):  # one direction only: its asymmetry is unknowable
-        parameters = [p for p in parameters if p.key != "mu_x_asymmetry"]
     start = _start_values(axis, slip, fz, force, base.fz_nominal, dynamic)
+    parameters = [
+        p for p in channel_parameters(axis, dynamic, offsets) if p.key != "mu_x_asymmetry" or p.key in start
+    ]  # the asymmetry only where both directions reach their peaks
+    if not any(p.key == "mu_x_asymmetry" for p in parameters):
+        start.pop("mu_x_asymmetry", None)
     if dynamic:
         start[f"mu_{axis}/mu_s{axis}"] = start[f"mu_{axis}"] / start[f"mu_s{axis}"]
     start |= {p.key: 0.0 for p in parameters if p.key not in start}

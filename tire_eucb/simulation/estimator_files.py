@@ -115,8 +115,8 @@ def identify_eucb(tire: MagicFormulaTire, fz_nominal: float) -> BrushTire:
     Returns
     -------
     BrushTire
-        With its load laws (stiffness exponents, friction load sensitivity) and the
-        lateral offsets (ply-steer, conicity).
+        With its load laws (stiffness exponents, friction load sensitivity), the
+        lateral offsets (ply-steer, conicity) and the longitudinal friction asymmetry.
     """
     loads = np.array(LOAD_FACTORS) * fz_nominal
     kappa = np.linspace(-KAPPA_RANGE, KAPPA_RANGE, POINTS)
