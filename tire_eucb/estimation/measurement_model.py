@@ -114,9 +114,6 @@ class StepContext(NamedTuple):
     """The tyre's lateral force offset at the load [N]."""
     steer: FloatArray
     """Per-wheel steer angles [rad]."""
-    to_channels: FloatArray
-    """``(C_x, C_y)`` (module docstring), shape (2, 4, len(z)): each channel's change per newton
-    of each wheel's F_x and F_y in its wheel frame."""
     drag: float
     """Aerodynamic force along x [N]."""
     z: FloatArray
@@ -127,6 +124,9 @@ class StepContext(NamedTuple):
     noise: FloatArray | None = None
     """Covariance the inputs' noise and the force model's error add to R this step (module
     docstring), shape (len(z), len(z)); None: nothing added."""
+    to_channels: FloatArray | None = None
+    """``(C_x, C_y)`` (module docstring), shape (2, 4, len(z)): each channel's change per newton
+    of each wheel's F_x and F_y in its wheel frame; None if prepared for forces alone."""
 
 
 class MeasurementModel:
@@ -181,7 +181,7 @@ class MeasurementModel:
         measurement : VehicleMeasurement
             Finite values.
         for_filter : bool
-            Also the terms only a filter step uses (``velocity_slip``, ``noise``); False
+            Also the terms only a filter step uses (``velocity_slip``, ``noise``, ``to_channels``); False
             for forces alone (wheel speeds faster than the filter's rate).
 
         Returns
@@ -198,7 +198,7 @@ class MeasurementModel:
         fz = wheel_loads(self.vehicle, m.ax, m.ay)
         c = tire.coefficients(fz)
         z = np.array([m.ax, m.ay] + ([m.yaw_acceleration] if m.yaw_acceleration is not None else []))
-        to_channels = self.to_channels(steer, len(z))
+        to_channels = self.to_channels(steer, len(z)) if for_filter else None
         return StepContext(
             slips=slips,
             fz=fz,
@@ -208,11 +208,11 @@ class MeasurementModel:
             load_factor_y=c.mu_y / tire.mu_y,
             fy_offset=tire.fy_shift(fz),
             steer=steer,
-            to_channels=to_channels,
             drag=float(aerodynamic_drag(self.vehicle, m.vx)),
             z=z,
             velocity_slip=self.velocity_slip(slips, steer) if for_filter else None,
-            noise=self.input_noise(slips, c.kx, c.ky, steer, to_channels, z) if for_filter else None,
+            noise=None if to_channels is None else self.input_noise(slips, c.kx, c.ky, steer, to_channels, z),
+            to_channels=to_channels,
         )
 
     def to_channels(self, steer: FloatArray, n_channels: int) -> FloatArray:
@@ -330,6 +330,8 @@ class MeasurementModel:
             theoretical = theoretical_from_tangent(kappa, tan_alpha, c.slips.reverse)
             slips = c.slips._replace(kappa=kappa, alpha=np.arctan(tan_alpha), sx=theoretical.sx, sy=theoretical.sy)
             context = c._replace(slips=slips)
+        if c.to_channels is None:
+            raise ValueError("a context prepared for forces alone cannot predict the measurement")
         fx, fy = self.wheel_forces(states, context)
         predicted = fx @ c.to_channels[0] + fy @ c.to_channels[1]
         predicted[..., Channel.AX] += c.drag / self.vehicle.mass

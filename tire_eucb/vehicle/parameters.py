@@ -10,6 +10,7 @@ wheel_radius_front, wheel_radius_rear, roll_stiffness_front_share``. Optional:
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 from pathlib import Path
 from typing import Any
 
@@ -85,15 +86,32 @@ class VehicleParameters:
         return self.mass * GRAVITY
 
     def wheel_positions(self) -> FloatArray:
-        """Wheel-centre positions relative to the CG, shape (4, 2): (x, y) [m], in wheel order FL, FR, RL, RR."""
-        half_f = 0.5 * self.track_front
-        half_r = 0.5 * self.track_rear
-        return np.array([[self.l_f, half_f], [self.l_f, -half_f], [-self.l_r, half_r], [-self.l_r, -half_r]])
+        """Wheel-centre positions relative to the CG, shape (4, 2): (x, y) [m], in wheel order FL, FR, RL, RR.
+
+        Read-only, built once (the kinematics ask for it on every message).
+        """
+        return self._positions
 
     def wheel_radii(self) -> FloatArray:
-        """Effective rolling radii, shape (4,) [m], in wheel order FL, FR, RL, RR."""
+        """Effective rolling radii, shape (4,) [m], in wheel order FL, FR, RL, RR; read-only, built once."""
+        return self._radii
+
+    @cached_property
+    def _positions(self) -> FloatArray:
+        half_f = 0.5 * self.track_front
+        half_r = 0.5 * self.track_rear
+        return _read_only([[self.l_f, half_f], [self.l_f, -half_f], [-self.l_r, half_r], [-self.l_r, -half_r]])
+
+    @cached_property
+    def _radii(self) -> FloatArray:
         front, rear = self.wheel_radius_front, self.wheel_radius_rear
-        return np.array([front, front, rear, rear])
+        return _read_only([front, front, rear, rear])
+
+
+def _read_only(values: list[float] | list[list[float]]) -> FloatArray:
+    array = np.array(values, dtype=np.float64)
+    array.flags.writeable = False
+    return array
 
 
 _POSITIVE_KEYS = (
