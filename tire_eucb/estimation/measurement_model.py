@@ -198,7 +198,13 @@ class MeasurementModel:
         fz = wheel_loads(self.vehicle, m.ax, m.ay)
         c = tire.coefficients(fz)
         z = np.array([m.ax, m.ay] + ([m.yaw_acceleration] if m.yaw_acceleration is not None else []))
-        to_channels = self.to_channels(steer, len(z)) if for_filter else None
+        velocity_slip = noise = to_channels = None
+        if for_filter:
+            cos_d, sin_d = np.cos(steer), np.sin(steer)
+            inv_speed = 1.0 / np.maximum(np.abs(slips.vcx), self.v_low)
+            to_channels = self.to_channels(cos_d, sin_d, len(z))
+            velocity_slip = self.velocity_slip(slips, cos_d, sin_d, inv_speed)
+            noise = self.input_noise(c.kx, c.ky, cos_d, sin_d, inv_speed, to_channels, z)
         return StepContext(
             slips=slips,
             fz=fz,
@@ -210,14 +216,16 @@ class MeasurementModel:
             steer=steer,
             drag=float(aerodynamic_drag(self.vehicle, m.vx)),
             z=z,
-            velocity_slip=self.velocity_slip(slips, steer) if for_filter else None,
-            noise=None if to_channels is None else self.input_noise(slips, c.kx, c.ky, steer, to_channels, z),
+            velocity_slip=velocity_slip,
+            noise=noise,
             to_channels=to_channels,
         )
 
-    def to_channels(self, steer: FloatArray, n_channels: int) -> FloatArray:
-        """``(C_x, C_y)`` of the module docstring at these steer angles, shape (2, 4, n_channels)."""
-        cos_d, sin_d = np.cos(steer), np.sin(steer)
+    def to_channels(self, cos_d: FloatArray, sin_d: FloatArray, n_channels: int) -> FloatArray:
+        """``(C_x, C_y)`` of the module docstring at the steer angles d (their cosines and sines, shape (4,)).
+
+        Shape (2, 4, n_channels).
+        """
         px, py = self._px, self._py
         mass = self.vehicle.mass
         # the body forces of tire_eucb.vehicle.forces: F_x,b = F_x cos d - F_y sin d, F_y,b = F_x sin d + F_y cos d,
@@ -230,20 +238,24 @@ class MeasurementModel:
             from_fy.append((cos_d * px + sin_d * py) / inertia)
         return np.array([from_fx, from_fy]).transpose(0, 2, 1)
 
-    def velocity_slip(self, slips: WheelKinematics, steer: FloatArray) -> FloatArray:
-        """Change of (kappa, tan alpha) per unit error of the measured (v_x, v_y) (module docstring), (2, 2, 4)."""
-        cos_d, sin_d = np.cos(steer), np.sin(steer)
-        inv_speed = 1.0 / np.maximum(np.abs(slips.vcx), self.v_low)
+    def velocity_slip(
+        self, slips: WheelKinematics, cos_d: FloatArray, sin_d: FloatArray, inv_speed: FloatArray
+    ) -> FloatArray:
+        """Change of (kappa, tan alpha) per unit error of the measured (v_x, v_y) (module docstring), (2, 2, 4).
+
+        ``cos_d``, ``sin_d`` of the steer angles and ``inv_speed = 1 / max(|V_cx|, v_low)``, per wheel.
+        """
         sign = np.where(slips.reverse, -1.0, 1.0)
         dk = (1.0 + slips.kappa * sign) * inv_speed
         return np.array([[dk * cos_d, dk * sin_d], [-sin_d * inv_speed, cos_d * inv_speed]])
 
     def input_noise(
         self,
-        slips: WheelKinematics,
         kx: FloatArray,
         ky: FloatArray,
-        steer: FloatArray,
+        cos_d: FloatArray,
+        sin_d: FloatArray,
+        inv_speed: FloatArray,
         to_channels: FloatArray,
         z: FloatArray,
     ) -> FloatArray:
@@ -251,12 +263,12 @@ class MeasurementModel:
 
         Parameters
         ----------
-        slips : WheelKinematics
-            The step's wheel velocities.
         kx, ky : ndarray
             Slip and cornering stiffness at the loads [N], [N/rad], shape (4,).
-        steer : ndarray
-            Per-wheel steer angles [rad], shape (4,).
+        cos_d, sin_d : ndarray
+            Cosines and sines of the per-wheel steer angles, shape (4,).
+        inv_speed : ndarray
+            ``1 / max(|V_cx|, v_low)`` per wheel [s/m].
         to_channels : ndarray
             ``(C_x, C_y)`` at these steer angles (:meth:`to_channels`).
         z : ndarray
@@ -268,9 +280,7 @@ class MeasurementModel:
             Shape (len(z), len(z)).
         """
         sv_x, sv_y, s_r, s_omega = self.input_stds
-        cos_d, sin_d = np.cos(steer), np.sin(steer)
         px, py = self._px, self._py
-        inv_speed = 1.0 / np.maximum(np.abs(slips.vcx), self.v_low)
         # wheel-centre velocity errors (dV_cx, dV_cy) per body input (v_x, v_y, r), rows
         dvcx = np.array([sv_x * cos_d, sv_y * sin_d, s_r * (sin_d * px - cos_d * py)])
         dvcy = np.array([-sv_x * sin_d, sv_y * cos_d, s_r * (cos_d * px + sin_d * py)])

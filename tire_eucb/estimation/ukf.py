@@ -298,7 +298,7 @@ class FrictionEstimator:
             decay = np.where(self._is_velocity_error, phi, 1.0)
             ukf.x = ukf.x * decay
             p = p * np.outer(decay, decay)
-            q[self._is_velocity_error, self._is_velocity_error] = self._caps[n_mu:] * (1.0 - phi * phi)
+            q[n_mu:, n_mu:] = np.diag(self._caps[n_mu:] * (1.0 - phi * phi))
         ukf.Q = q
         p = p + q
         if (p.diagonal() > self._caps * (1.0 + CAP_TOLERANCE)).any():
