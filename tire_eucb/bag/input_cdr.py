@@ -38,9 +38,10 @@ IMU_DOUBLES = 4 + 9 + 3 + 9 + 3 + 9
 """orientation, its covariance, angular_velocity, its covariance, linear_acceleration, its covariance."""
 ODOMETRY_DOUBLES = 3 + 4 + 36 + 3 + 3 + 36
 """pose.pose (position, orientation), pose.covariance, twist.twist (linear, angular), twist.covariance."""
-_USED = {IMU: (15, 25, 26), ODOMETRY: (43, 44, 48)}
-"""Index among the message's doubles of the used values: angular_velocity.z, linear_acceleration.x and .y
-of an Imu; twist.twist.linear.x, .y and angular.z of an Odometry."""
+_USED = {IMU: (25, 26, 15), ODOMETRY: (43, 44, 48)}
+"""Index among the message's doubles of the used values, in the order of the input's fields
+(x, y, yaw rate): linear_acceleration.x, .y and angular_velocity.z of an Imu;
+twist.twist.linear.x, .y and angular.z of an Odometry."""
 
 Decoded = tuple[JointStateInput | OdometryInput | ImuInput, int, str]
 """The pipeline input, ``header.stamp`` in ns, and ``child_frame_id`` (odometry; else empty)."""
@@ -162,9 +163,13 @@ def _joint_state(raw: bytes | memoryview) -> Decoded:
     return JointStateInput(stamp, names, positions, velocities), stamp_ns, ""
 
 
-def _fixed(msgtype: str, count: int, with_child_frame: bool) -> Callable[[bytes | memoryview], Decoded]:
-    """The decoder of a message that is a header, for odometry a child_frame_id, then ``count`` doubles."""
-    used = _USED[msgtype]
+def _fixed(
+    make: type[ImuInput] | type[OdometryInput], used: tuple[int, int, int], count: int, with_child_frame: bool
+) -> Callable[[bytes | memoryview], Decoded]:
+    """The decoder of a message that is a header, for odometry a child_frame_id, then ``count`` doubles.
+
+    ``make(stamp, *values)`` builds the input from the doubles at the indices ``used``.
+    """
 
     def decode(raw: bytes | memoryview) -> Decoded:
         order = _order(raw)
@@ -178,16 +183,13 @@ def _fixed(msgtype: str, count: int, with_child_frame: bool) -> Callable[[bytes 
         if end > len(raw):
             raise ValueError("message shorter than its fields")
         _finish(raw, end)
-        a, b, c = (double.unpack_from(raw, pos + 8 * i)[0] for i in used)
-        if msgtype == IMU:  # (angular_velocity.z, linear_acceleration.x, .y)
-            return ImuInput(stamp, b, c, a), stamp_ns, child
-        return OdometryInput(stamp, a, b, c), stamp_ns, child
+        return make(stamp, *(double.unpack_from(raw, pos + 8 * i)[0] for i in used)), stamp_ns, child
 
     return decode
 
 
 _DECODERS: dict[str, Callable[[bytes | memoryview], Decoded]] = {
     JOINT_STATE: _joint_state,
-    IMU: _fixed(IMU, IMU_DOUBLES, with_child_frame=False),
-    ODOMETRY: _fixed(ODOMETRY, ODOMETRY_DOUBLES, with_child_frame=True),
+    IMU: _fixed(ImuInput, _USED[IMU], IMU_DOUBLES, with_child_frame=False),
+    ODOMETRY: _fixed(OdometryInput, _USED[ODOMETRY], ODOMETRY_DOUBLES, with_child_frame=True),
 }
