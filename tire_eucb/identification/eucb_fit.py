@@ -156,9 +156,12 @@ def _tire_with(base: BrushTire, values: dict[str, float]) -> BrushTire:
 
 
 def _start_values(
-    axis: str, slip: FloatArray, fz: FloatArray, force: FloatArray, fz_nominal: float, dynamic: bool
+    axis: str, slip: FloatArray, fz: FloatArray, force: FloatArray, fz_nominal: float, dynamic: bool, offsets: bool
 ) -> dict[str, float]:
-    """Starting values from the data: per-level slope and peak, regressed on load."""
+    """Starting values from the data: per-level slope and peak, regressed on load.
+
+    With ``offsets``, ``mu_x_asymmetry`` is among them only if some level tells it (:func:`_direction_peaks`).
+    """
     theoretical = theoretical_from_practical(slip, 0.0).sx if axis == "x" else -theoretical_from_practical(0.0, slip).sy
     sign = 1.0 if axis == "x" else -1.0  # ISO-W: F_y falls with alpha
     index, levels = bin_levels(fz, LOAD_LEVEL_TOLERANCE)
@@ -197,7 +200,7 @@ def _start_values(
         f"mu_{axis}": math.exp(log_mu0),
         f"mu_{axis}_load_sensitivity": float(np.clip(sensitivity, -2.0, 0.0)),
     }
-    if asymmetry:  # absent: no level reached its peak in both directions, the asymmetry is not fitted
+    if offsets and asymmetry:  # absent: no level reached its peak in both directions, the asymmetry is not fitted
         start["mu_x_asymmetry"] = float(np.clip(np.median(asymmetry), -0.5, 0.5))
     if dynamic:  # the peak is the static friction, the far tail the dynamic one
         start[f"mu_s{axis}"] = start[f"mu_{axis}"]
@@ -230,12 +233,10 @@ def _fit_channel(
     slip = points.kappa if axis == "x" else points.alpha
     force = points.fx if axis == "x" else points.fy
     fz, vx = points.fz, points.vx
-    start = _start_values(axis, slip, fz, force, base.fz_nominal, dynamic)
+    start = _start_values(axis, slip, fz, force, base.fz_nominal, dynamic, offsets)
     parameters = [
         p for p in channel_parameters(axis, dynamic, offsets) if p.key != "mu_x_asymmetry" or p.key in start
     ]  # the asymmetry only where both directions reach their peaks
-    if not any(p.key == "mu_x_asymmetry" for p in parameters):
-        start.pop("mu_x_asymmetry", None)
     if dynamic:
         start[f"mu_{axis}/mu_s{axis}"] = start[f"mu_{axis}"] / start[f"mu_s{axis}"]
     start |= {p.key: 0.0 for p in parameters if p.key not in start}
