@@ -7,10 +7,17 @@ against the truth (:mod:`tire_eucb.simulation.evaluation`: RMSE over the excited
 samples, settling to +-0.05 after excitation begins and after the friction step, the
 largest move of the estimate). Then the median cost of one
 ``FrictionEstimator.step`` (four wheels, predict and update, EUCB) on excited
-measurements of the ``mu_step`` run. As a diagnostic, each scenario again with ideal
-sensors (no noise, no bias) and EUCB: the difference is what the sensors cost, the
-rest is model mismatch and dynamics. ``--quick`` runs a 6 s ``mu_step`` and a 10 s
-``cruise`` with EUCB only.
+measurements of the ``mu_step`` run.
+
+Diagnostics, to split the error: each scenario again with ideal sensors (no noise, no
+bias) and EUCB, the difference being what the sensors cost; the filter with the
+simulator's own tyre as its force model (``truth_tyre``, :mod:`tire_eucb.simulation.truth_force_model`),
+with the run's sensors and with ideal ones, which leaves out what EUCB's mismatch costs;
+and the model's floor (:mod:`tire_eucb.simulation.friction_floor`) with EUCB and with the
+true tyre: the RMS over the excited samples of the friction that explains each truth
+sample, what a perfect filter on that model would score (the ideal-sensor runs and the
+floors do not depend on the seed: it only draws the sensors' noise). ``--quick`` runs a 6 s
+``mu_step`` and a 10 s ``cruise`` with EUCB only.
 
 Alone (without the other sections of ``bench/run.py``):
 ``.venv/bin/python bench/estimation.py [--quick] [--seed 0 1]``; a seed other than 0
@@ -29,10 +36,13 @@ from dataclasses import fields
 from tire_eucb.estimation.measurement import VehicleMeasurement
 from tire_eucb.estimation.ukf import FrictionEstimator
 from tire_eucb.simulation.estimator_files import estimator_vehicle
-from tire_eucb.simulation.evaluation import Score, run_pipeline, score
+from tire_eucb.simulation.evaluation import TRUTH_TYRE, Score, run_pipeline, score
+from tire_eucb.simulation.friction_floor import FloorSummary, floor_summary, friction_floor
 from tire_eucb.simulation.run import SimulationResult, simulate
 from tire_eucb.simulation.scenarios import SCENARIOS
 from tire_eucb.simulation.sensors import SensorSettings
+from tire_eucb.simulation.truth_force_model import truth_force_model
+from tire_eucb.simulation.truth_tire import TruthTire
 
 MODELS = ("eucb", "daucb", "dugoff")
 """Measurement models compared."""
@@ -73,6 +83,24 @@ def _emit_score(emit: Callable[[str, float | str, str], None], prefix: str, s: S
     emit(f"{prefix}_rmse_published", _value(s.rmse_published), "-")
 
 
+def _emit_floor(emit: Callable[[str, float | str, str], None], prefix: str, f: FloorSummary) -> None:
+    for axis in ("x", "y"):
+        emit(f"{prefix}_rms_{axis}", _value(getattr(f, f"rms_{axis}")), "-")
+        emit(f"{prefix}_outside_band_{axis}", _value(getattr(f, f"outside_{axis}")), "-")
+        emit(f"{prefix}_unexplained_{axis}", getattr(f, f"unexplained_{axis}"), "samples")
+
+
+def diagnostics(emit: Callable[[str, float | str, str], None], name: str, result: SimulationResult) -> None:
+    """The error-splitting figures of one scenario (module docstring)."""
+    ideal = simulate(result.scenario, seed=result.seed, sensors=IDEAL_SENSORS)
+    _emit_score(emit, f"estimation_{name}_eucb_ideal_sensors", score(ideal, run_pipeline(ideal)))
+    _emit_score(emit, f"estimation_{name}_truth_tyre", score(result, run_pipeline(result, TRUTH_TYRE)))
+    _emit_score(emit, f"estimation_{name}_truth_tyre_ideal_sensors", score(ideal, run_pipeline(ideal, TRUTH_TYRE)))
+    _emit_floor(emit, f"estimation_{name}_eucb_floor", floor_summary(result, friction_floor(result)))
+    exact = truth_force_model(TruthTire(result.tire), result.reference)
+    _emit_floor(emit, f"estimation_{name}_truth_tyre_floor", floor_summary(result, friction_floor(result, exact)))
+
+
 def estimation(quick: bool, emit: Callable[[str, float | str, str], None], seed: int = 0) -> None:
     """Emit the estimation figures (module docstring) through ``emit(name, value, unit)``."""
     if seed != 0:
@@ -94,8 +122,7 @@ def estimation(quick: bool, emit: Callable[[str, float | str, str], None], seed:
         for model in models:
             _emit_score(emit, f"estimation_{name}_{model}", score(result, run_pipeline(result, model)))
         if not quick:
-            ideal = simulate(SCENARIOS[name], seed=seed, sensors=IDEAL_SENSORS)
-            _emit_score(emit, f"estimation_{name}_eucb_ideal_sensors", score(ideal, run_pipeline(ideal)))
+            diagnostics(emit, name, result)
         if name == "mu_step":
             emit("estimator_step_median", round(step_cost_us(result, 300 if quick else 2000), 1), "us")
 

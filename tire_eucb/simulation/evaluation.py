@@ -40,6 +40,8 @@ from tire_eucb.pipeline.config import pipeline_config, vehicle_parameters
 from tire_eucb.pipeline.pipeline import Pipeline
 from tire_eucb.simulation.estimator_files import estimator_vehicle
 from tire_eucb.simulation.run import SimulationResult
+from tire_eucb.simulation.truth_force_model import truth_force_model
+from tire_eucb.simulation.truth_tire import TruthTire
 
 FloatArray = NDArray[np.float64]
 
@@ -48,6 +50,9 @@ EXCITED_UTILISATION = 0.3
 
 SETTLE_BAND = 0.05
 """Band of the settling time [-]."""
+
+TRUTH_TYRE = "truth"
+"""The ``force_model`` of :func:`run_pipeline` that gives the filter the simulator's own tyre."""
 
 
 @dataclass(frozen=True)
@@ -72,7 +77,8 @@ def run_pipeline(
     result : SimulationResult
         The run.
     force_model : str
-        ``eucb``, ``daucb`` or ``dugoff``: the filter's measurement model.
+        ``eucb``, ``daucb`` or ``dugoff``: the filter's measurement model; or
+        :data:`TRUTH_TYRE`, the simulator's own tyre (:mod:`.truth_force_model`, a diagnostic).
     overrides : dict, optional
         Further node parameters (``estimator.*``).
 
@@ -85,10 +91,12 @@ def run_pipeline(
         write_brush_tire(result.reference, tire_file)
         values = {
             "tire_file": str(tire_file),
-            "force_model": force_model,
+            "force_model": "eucb" if force_model == TRUTH_TYRE else force_model,
             **vehicle_parameters(estimator_vehicle(result.vehicle, result.tire)),
         }
         pipeline = Pipeline(pipeline_config({**values, **(overrides or {})}))
+    if force_model == TRUTH_TYRE:
+        pipeline.estimator.model.force_model = truth_force_model(TruthTire(result.tire), result.reference)
     t, mu_x, mu_y = [], [], []
     for message in result.samples:
         estimate = pipeline.process(message).estimate
