@@ -3,11 +3,12 @@
 At each truth sample of a simulated drive, with exact inputs (the true motion, the
 true specific force), the *explaining friction* of a direction is the value of that
 state which makes the measurement model's acceleration equal the truth's, the other
-direction held at its true value. A filter cannot do better than its model lets it:
-where the explaining friction is off the truth, a filter that fits the accelerations
-is off too, whatever its tuning, and noise only adds to it. Its RMS over a scenario's
-excited samples (:mod:`.evaluation`) is the model's floor of the RMSE, and its share
-outside ``+-SETTLE_BAND`` says how often a perfect filter would be outside the
+direction held at its true value. Where it is off the truth, the accelerations themselves
+point there: a filter that fits them is pulled to it whatever its tuning, and beats it
+only where the offsets average out over the filter's memory (they are mostly systematic:
+they follow the operating point). Its RMS over a scenario's excited samples
+(:mod:`.evaluation`) is thus the model's floor of the RMSE in all but that averaging, and
+its share outside ``+-SETTLE_BAND`` says how often a perfect filter would be outside the
 settling band.
 
 The model is the filter's own (:class:`~tire_eucb.estimation.measurement_model.MeasurementModel`
@@ -58,7 +59,7 @@ def explaining_friction(
     context : StepContext
         The sample, prepared for a filter step.
     state : ndarray
-        The other state's value is taken from here, shape (2,).
+        The states, shape (2,): the one not searched is held at its value here.
     index : int
         0 for mu_x (matched on a_x), 1 for mu_y (on a_y).
     grid : ndarray
