@@ -33,7 +33,6 @@ import time
 from collections.abc import Callable
 from dataclasses import fields
 
-from tire_eucb.estimation.measurement import VehicleMeasurement
 from tire_eucb.estimation.ukf import FrictionEstimator
 from tire_eucb.simulation.estimator_files import estimator_vehicle
 from tire_eucb.simulation.evaluation import TRUTH_TYRE, Score, run_pipeline, score
@@ -61,10 +60,7 @@ def step_cost_us(result: SimulationResult, repeats: int) -> float:
     estimator = FrictionEstimator(estimator_vehicle(result.vehicle, result.tire), result.reference)
     times = []
     for k in range(min(repeats, truth.t.size)):
-        steer = (truth.steer[k], truth.steer[k])
-        m = VehicleMeasurement(
-            truth.vx[k], truth.vy[k], truth.yaw_rate[k], steer, truth.omega[k], truth.ax[k], truth.ay[k]
-        )
+        m = truth.measurement(k)
         start = time.perf_counter()
         estimator.step(float(truth.t[k]), m)
         times.append(time.perf_counter() - start)

@@ -5,7 +5,6 @@ import math
 import numpy as np
 import pytest
 
-from tire_eucb.estimation.measurement import VehicleMeasurement
 from tire_eucb.estimation.settings import PRIOR_MU
 from tire_eucb.estimation.ukf import FrictionEstimator
 from tire_eucb.simulation.estimator_files import estimator_vehicle
@@ -25,11 +24,7 @@ def test_converges_under_braking_on_a_known_friction():
     estimator = FrictionEstimator(estimator_vehicle(result.vehicle, result.tire), result.reference)
     mu = []
     for k in range(truth.t.size):
-        steer = (truth.steer[k], truth.steer[k])
-        m = VehicleMeasurement(
-            truth.vx[k], truth.vy[k], truth.yaw_rate[k], steer, truth.omega[k], truth.ax[k], truth.ay[k]
-        )
-        mu.append(estimator.step(float(truth.t[k]), m).mu_x)
+        mu.append(estimator.step(float(truth.t[k]), truth.measurement(k)).mu_x)
     late = np.array(mu)[truth.t >= 3.0]
     assert abs(late.mean() - truth.mu_x[-1]) < 0.05
     assert mu[0] == PRIOR_MU  # it did move there from the mid-range prior

@@ -142,7 +142,7 @@ def score(result: SimulationResult, estimate: EstimateSeries) -> Score:
         published.append(error)
         mask = excited & np.isfinite(error)
         errors.append(error[mask])
-        per_direction.append(_rms(error[mask]))
+        per_direction.append(rms(error[mask]))
         windows = [(0.0, math.inf)] if step is None else [(0.0, step), (step, math.inf)]
         for i, (start, end) in enumerate(windows):
             inside = mask & (truth.t >= start) & (truth.t < end)
@@ -152,18 +152,19 @@ def score(result: SimulationResult, estimate: EstimateSeries) -> Score:
     after = truth.t >= truth.t[np.argmax(excited_any)] if excited_any.any() else np.zeros(truth.t.size, dtype=bool)
     shown = np.concatenate([e[after] for e in published])
     return Score(
-        rmse=_rms(np.concatenate(errors)),
+        rmse=rms(np.concatenate(errors)),
         rmse_x=per_direction[0],
         rmse_y=per_direction[1],
         settle=max(settles, default=math.nan),
         settle_after_step=max(settles_step, default=math.nan) if step is not None else math.nan,
         false_move=float(max(moves)),
         excited_fraction=float(excited_any.mean()),
-        rmse_published=_rms(shown[np.isfinite(shown)]),
+        rmse_published=rms(shown[np.isfinite(shown)]),
     )
 
 
-def _rms(x: FloatArray) -> float:
+def rms(x: FloatArray) -> float:
+    """Root mean square of ``x``; NaN if it is empty."""
     return float(np.sqrt(np.mean(x * x))) if x.size else math.nan
 
 

@@ -32,13 +32,12 @@ import numpy as np
 from numpy.typing import NDArray
 
 from tire_eucb.estimation.force_models import ForceModel, eucb_force_model
-from tire_eucb.estimation.measurement import VehicleMeasurement
 from tire_eucb.estimation.measurement_model import MeasurementModel, StepContext
 from tire_eucb.estimation.relaxation import RelaxedSlips
 from tire_eucb.estimation.settings import EstimatorSettings
 from tire_eucb.estimation.state import state_layout
 from tire_eucb.simulation.estimator_files import estimator_vehicle
-from tire_eucb.simulation.evaluation import EXCITED_UTILISATION, SETTLE_BAND
+from tire_eucb.simulation.evaluation import EXCITED_UTILISATION, SETTLE_BAND, rms
 from tire_eucb.simulation.run import SimulationResult
 
 FloatArray = NDArray[np.float64]
@@ -102,12 +101,7 @@ def friction_floor(result: SimulationResult, force_model: ForceModel = eucb_forc
     truth = result.truth
     out = np.full((truth.t.size, 2), np.nan)
     for k in range(truth.t.size):
-        steer = (float(truth.steer[k]), float(truth.steer[k]))
-        measurement = VehicleMeasurement(
-            float(truth.vx[k]), float(truth.vy[k]), float(truth.yaw_rate[k]), steer, truth.omega[k],
-            float(truth.ax[k]), float(truth.ay[k]),
-        )  # fmt: skip
-        context = model.prepare(measurement)
+        context = model.prepare(truth.measurement(k))
         dt = float(truth.t[k] - truth.t[k - 1]) if k else 0.0
         context = context._replace(slips=relaxed.step(context.slips, dt))
         state = np.array([truth.mu_x[k], truth.mu_y[k]])
@@ -143,7 +137,5 @@ def _direction_floor(floor: FloatArray, true: FloatArray, utilisation: FloatArra
     excited = utilisation >= EXCITED_UTILISATION
     error = floor[excited] - true[excited]
     explained = error[np.isfinite(error)]
-    if explained.size == 0:
-        return float("nan"), float("nan"), int(error.size)
-    rms = float(np.sqrt(np.mean(explained**2)))
-    return rms, float(np.mean(np.abs(explained) > SETTLE_BAND)), int(error.size - explained.size)
+    outside = float(np.mean(np.abs(explained) > SETTLE_BAND)) if explained.size else float("nan")
+    return rms(explained), outside, int(error.size - explained.size)

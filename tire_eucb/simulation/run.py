@@ -25,6 +25,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from tire_eucb.errors import UsageError
+from tire_eucb.estimation.measurement import VehicleMeasurement
 from tire_eucb.models.brush_tire import BrushTire
 from tire_eucb.models.magic_formula import MagicFormulaTire, read_tir
 from tire_eucb.package_files import shipped_file
@@ -96,6 +97,14 @@ class TruthSeries:
     """Front road-wheel steer angle [rad]."""
     omega: FloatArray
     """Spin speeds [rad/s]."""
+
+    def measurement(self, k: int) -> VehicleMeasurement:
+        """The estimator's measurement at sample ``k`` with exact inputs (both front wheels at the truth's steer)."""
+        steer = float(self.steer[k])
+        return VehicleMeasurement(
+            float(self.vx[k]), float(self.vy[k]), float(self.yaw_rate[k]), (steer, steer), self.omega[k],
+            float(self.ax[k]), float(self.ay[k]),
+        )  # fmt: skip
 
     @property
     def utilisation_x(self) -> FloatArray:
