@@ -174,7 +174,7 @@ def theoretical_from_practical(kappa: ArrayLike, alpha: ArrayLike, reverse: Arra
 def theoretical_from_tangent(kappa: ArrayLike, tan_alpha: ArrayLike, reverse: ArrayLike = False) -> TheoreticalSlips:
     """:func:`theoretical_from_practical` from ``tan(alpha)`` instead of alpha (a caller that has the tangent)."""
     kappa_a = _as_float(kappa)
-    direction = np.where(reverse, -1.0, 1.0)
+    direction = 1.0 - 2.0 * np.asarray(reverse)  # -1 in reverse, 1 forward
     rolling = np.maximum(np.abs(direction + kappa_a), KAPPA_LOCK_FLOOR)  # |V_r| / |V_cx|
     return TheoreticalSlips(kappa_a / rolling, -_as_float(tan_alpha) / rolling)  # eqs (1)-(2)
 

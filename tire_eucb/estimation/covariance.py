@@ -61,4 +61,4 @@ def cap_variances(covariance: ArrayLike, max_variance: float) -> FloatArray:
     """
     p = np.asarray(covariance, dtype=np.float64)
     scale = np.sqrt(np.minimum(1.0, max_variance / p.diagonal()))
-    return p * np.outer(scale, scale)
+    return p * (scale[:, None] * scale)

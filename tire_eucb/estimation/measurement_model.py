@@ -168,6 +168,7 @@ class MeasurementModel:
         self.force_model = force_model
         self.v_low = v_low
         self.input_stds = tuple(float(v) for v in input_stds)
+        self._body_input_stds = np.array(self.input_stds[:3])[:, None]  # (v_x, v_y, r), a column
         self.force_model_error = float(force_model_error)
         positions = vehicle.wheel_positions()
         self._px, self._py = positions[:, 0].copy(), positions[:, 1].copy()
@@ -279,17 +280,18 @@ class MeasurementModel:
         ndarray
             Shape (len(z), len(z)).
         """
-        sv_x, sv_y, s_r, s_omega = self.input_stds
         px, py = self._px, self._py
-        # wheel-centre velocity errors (dV_cx, dV_cy) per body input (v_x, v_y, r), rows
-        dvcx = np.array([sv_x * cos_d, sv_y * sin_d, s_r * (sin_d * px - cos_d * py)])
-        dvcy = np.array([-sv_x * sin_d, sv_y * cos_d, s_r * (cos_d * px + sin_d * py)])
+        # wheel-centre velocity errors (dV_cx, dV_cy) per body input (v_x, v_y, r), rows: per unit, times the std
+        dvcx = np.array([cos_d, sin_d, sin_d * px - cos_d * py]) * self._body_input_stds
+        dvcy = np.array([-sin_d, cos_d, cos_d * px + sin_d * py]) * self._body_input_stds
         fx = -(kx * inv_speed) * dvcx
         fy = -(ky * inv_speed) * dvcy
         body = fx @ to_channels[0] + fy @ to_channels[1]  # (input, channel)
-        spin = kx * self._radii * s_omega * inv_speed  # one wheel's F_x error per spin-speed std
+        spin = kx * self._radii * self.input_stds[3] * inv_speed  # one wheel's F_x error per spin-speed std
         wheels = spin[:, None] * to_channels[0]  # (wheel, channel)
-        return body.T @ body + wheels.T @ wheels + np.diag(np.square(self.force_model_error * z))
+        covariance = body.T @ body + wheels.T @ wheels
+        covariance.flat[:: len(z) + 1] += np.square(self.force_model_error * z)  # its diagonal
+        return covariance
 
     def wheel_forces(self, states: ArrayLike, context: StepContext) -> tuple[FloatArray, FloatArray]:
         """Each wheel's tyre forces in its wheel frame for each friction state.

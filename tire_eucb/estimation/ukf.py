@@ -177,7 +177,8 @@ class FrictionEstimator:
         initial = np.zeros(n)
         initial[:n_mu] = np.clip(PRIOR_MU if s.initial_mu is None else s.initial_mu, s.mu_min, s.mu_max)
         self._initial_x = initial
-        self._is_velocity_error = np.arange(n) >= n_mu
+        velocity = np.arange(n_mu, n)
+        self._velocity_diagonal = (velocity, velocity)
         self._caps = np.full(n, s.initial_std**2)
         self._prior_relative_variance = self._caps[:n_mu] / initial[:n_mu] ** 2  # rule 5's w
         self._initial_p = np.zeros((n, n))
@@ -185,6 +186,7 @@ class FrictionEstimator:
         if self._velocity_states:
             self._caps[n_mu:] = (s.vx_std**2, s.vy_std**2)
             self._initial_p[n_mu:, n_mu:] = np.diag(self._caps[n_mu:])
+        self._cap_limits = self._caps * (1.0 + CAP_TOLERANCE)
         points = MerweScaledSigmaPoints(n, SIGMA_ALPHA, SIGMA_BETA, SIGMA_KAPPA, sqrt_method=upper_sqrt)
         self._sigma_scale = SIGMA_ALPHA**2 * (n + SIGMA_KAPPA)  # lambda + n of filterpy's sigma_points
         self._road_correlation = np.zeros((n, n))
@@ -295,13 +297,14 @@ class FrictionEstimator:
         p = ukf.P
         if self._velocity_states:
             phi = math.exp(-dt / s.velocity_correlation)
-            decay = np.where(self._is_velocity_error, phi, 1.0)
+            decay = np.ones(len(ukf.x))
+            decay[n_mu:] = phi
             ukf.x = ukf.x * decay
-            p = p * np.outer(decay, decay)
-            q[n_mu:, n_mu:] = np.diag(self._caps[n_mu:] * (1.0 - phi * phi))
+            p = p * (decay[:, None] * decay)
+            q[self._velocity_diagonal] = self._caps[n_mu:] * (1.0 - phi * phi)
         ukf.Q = q
         p = p + q
-        if (p.diagonal() > self._caps * (1.0 + CAP_TOLERANCE)).any():
+        if (p.diagonal() > self._cap_limits).any():
             p = cap_variances(p, self._caps)
         self._draw_sigma_points(p)
         ukf.x_prior, ukf.P_prior = ukf.x.copy(), ukf.P.copy()
@@ -329,7 +332,7 @@ class FrictionEstimator:
         ukf, s = self._ukf, self.settings
         sigmas, n_mu = ukf.sigmas_f, self._n_mu
         errors = sigmas[:, n_mu:] if self._velocity_states else None
-        predicted = self.model.predict(np.clip(sigmas[:, :n_mu], s.mu_min, s.mu_max), context, errors)
+        predicted = self.model.predict(np.minimum(np.maximum(sigmas[:, :n_mu], s.mu_min), s.mu_max), context, errors)
         if not np.isfinite(predicted).all():
             return None
         r = self._noise[len(context.z)]
@@ -379,12 +382,12 @@ class FrictionEstimator:
             gain[unobserved] = 0.0  # they follow the observed ones instead (rule 5)
         p = ukf.P - gain @ pxz.T - pxz @ gain.T + gain @ innovation.s @ gain.T
         x = ukf.x + gain @ innovation.y
-        x[:n_mu] = np.clip(x[:n_mu], s.mu_min, s.mu_max)
+        x[:n_mu] = np.minimum(np.maximum(x[:n_mu], s.mu_min), s.mu_max)
         if friction and unobserved.size:
             scale = np.ones(len(x))
             scale[unobserved] = self._road_scale(ukf.x[:n_mu], x[:n_mu], observed[:n_mu], unobserved)
-            x[unobserved] = np.clip(ukf.x[unobserved] * scale[unobserved], s.mu_min, s.mu_max)
-            p = p * np.outer(scale, scale)
+            x[unobserved] = np.minimum(np.maximum(ukf.x[unobserved] * scale[unobserved], s.mu_min), s.mu_max)
+            p = p * (scale[:, None] * scale)
         ukf.x = x
         ukf.P = repair_covariance(p)
         ukf.K, ukf.y, ukf.S, ukf.SI = gain, innovation.y, innovation.s, innovation.s_inv

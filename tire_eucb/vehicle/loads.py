@@ -62,8 +62,7 @@ def wheel_loads(vehicle: VehicleParameters, ax: ArrayLike, ay: ArrayLike) -> Flo
     weight = m * GRAVITY
     ax_a = np.asarray(ax, dtype=np.float64)
     ay_a = np.asarray(ay, dtype=np.float64)
-    ax_a, ay_a = np.broadcast_arrays(ax_a, ay_a)
-    front = np.clip((weight * vehicle.l_r - m * ax_a * h) / vehicle.wheelbase, 0.0, weight)
+    front = np.minimum(np.maximum((weight * vehicle.l_r - m * ax_a * h) / vehicle.wheelbase, 0.0), weight)
     rear = weight - front
     roll_moment = m * ay_a * h
     share = vehicle.roll_stiffness_front_share
@@ -75,7 +74,7 @@ def wheel_loads(vehicle: VehicleParameters, ax: ArrayLike, ay: ArrayLike) -> Flo
     direction = np.sign(roll_moment)
     transfer_f = direction * np.minimum(moment_f + excess_r, limit_f) / vehicle.track_front
     transfer_r = direction * np.minimum(moment_r + excess_f, limit_r) / vehicle.track_rear
-    loads = np.empty((*front.shape, N_WHEELS))
+    loads = np.empty((*np.broadcast_shapes(ax_a.shape, ay_a.shape), N_WHEELS))
     loads[..., Wheel.FL] = 0.5 * front - transfer_f
     loads[..., Wheel.FR] = 0.5 * front + transfer_f
     loads[..., Wheel.RL] = 0.5 * rear - transfer_r

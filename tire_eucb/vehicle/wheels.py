@@ -80,8 +80,8 @@ def steer_angles(steer_fl: ArrayLike, steer_fr: ArrayLike) -> FloatArray:
     steer_fl, steer_fr : array_like
         Road-wheel steer angles of the front wheels [rad], left positive.
     """
-    fl, fr = np.broadcast_arrays(np.asarray(steer_fl, dtype=np.float64), np.asarray(steer_fr, dtype=np.float64))
-    out = np.zeros((*fl.shape, N_WHEELS))
+    fl, fr = np.asarray(steer_fl, dtype=np.float64), np.asarray(steer_fr, dtype=np.float64)
+    out = np.zeros((*np.broadcast_shapes(fl.shape, fr.shape), N_WHEELS))
     out[..., Wheel.FL] = fl
     out[..., Wheel.FR] = fr
     return out
