@@ -9,7 +9,9 @@ largest move of the estimate). Then the median cost of one
 ``FrictionEstimator.step`` (four wheels, predict and update, EUCB) on excited
 measurements of the ``mu_step`` run.
 
-Diagnostics, to split the error: each scenario again with ideal sensors (no noise, no
+Diagnostics, to split the error: EUCB's estimate scored from the higher utilisations
+:data:`HIGHER_UTILISATIONS` instead of 0.3 (where friction is more readable: what a relaxed
+scoring would give); each scenario again with ideal sensors (no noise, no
 bias) and EUCB, the difference being what the sensors cost; the filter with the
 simulator's own tyre as its force model (``truth_tyre``, :mod:`tire_eucb.simulation.truth_force_model`),
 with the run's sensors and with ideal ones, which leaves out what EUCB's mismatch costs;
@@ -45,6 +47,9 @@ from tire_eucb.simulation.truth_tire import TruthTire
 
 MODELS = ("eucb", "daucb", "dugoff")
 """Measurement models compared."""
+
+HIGHER_UTILISATIONS = (0.4, 0.5)
+"""Utilisations from which the diagnostics score EUCB's estimate again (the goals' is 0.3)."""
 
 IDEAL_SENSORS = SensorSettings(**{f.name: 0.0 for f in fields(SensorSettings) if f.name.endswith("_std")})
 """Sensors without noise or bias, at the default rates."""
@@ -88,6 +93,10 @@ def _emit_floor(emit: Callable[[str, float | str, str], None], prefix: str, f: F
 
 def diagnostics(emit: Callable[[str, float | str, str], None], name: str, result: SimulationResult) -> None:
     """The error-splitting figures of one scenario (module docstring)."""
+    estimate = run_pipeline(result)
+    for utilisation in HIGHER_UTILISATIONS:
+        label = f"estimation_{name}_eucb_from_utilisation_{round(100 * utilisation)}"
+        _emit_score(emit, label, score(result, estimate, utilisation))
     ideal = simulate(result.scenario, seed=result.seed, sensors=IDEAL_SENSORS)
     _emit_score(emit, f"estimation_{name}_eucb_ideal_sensors", score(ideal, run_pipeline(ideal)))
     _emit_score(emit, f"estimation_{name}_truth_tyre", score(result, run_pipeline(result, TRUTH_TYRE)))

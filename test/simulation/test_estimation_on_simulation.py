@@ -48,3 +48,18 @@ def test_scores_of_a_known_error():
     assert s.rmse == pytest.approx(0.1)
     assert s.rmse_published == pytest.approx(np.sqrt((0.1**2 + 0.2**2) / 2.0))
     assert s.settle == math.inf  # never within 0.05
+
+
+def test_scoring_from_a_higher_utilisation():
+    """An error only below utilisation 0.5 counts when scoring from 0.3, not from 0.5."""
+    result = simulate(SCENARIOS["brake_low_mu"], duration=4.0)
+    truth = result.truth
+    below = truth.utilisation_x < 0.5
+    estimate = EstimateSeries(truth.t.copy(), truth.mu_x + np.where(below, 0.1, 0.0), truth.mu_y)
+    between = below & (truth.utilisation_x >= 0.3)
+    assert between.any() and not below.all()
+    from_default, from_half = score(result, estimate), score(result, estimate, 0.5)
+    assert from_default.rmse_x == pytest.approx(0.1 * np.sqrt(between.sum() / (truth.utilisation_x >= 0.3).sum()))
+    assert from_half.rmse_x == 0.0
+    half = (truth.utilisation_x >= 0.5) | (truth.utilisation_y >= 0.5)
+    assert from_half.excited_fraction == pytest.approx(half.mean())

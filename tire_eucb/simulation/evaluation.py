@@ -127,15 +127,23 @@ class Score:
     """RMSE of both directions over every sample from the first excited one on [-]; NaN if none is."""
 
 
-def score(result: SimulationResult, estimate: EstimateSeries) -> Score:
-    """Compare an estimate with the truth of its run (module docstring)."""
+def score(
+    result: SimulationResult, estimate: EstimateSeries, excited_utilisation: float = EXCITED_UTILISATION
+) -> Score:
+    """Compare an estimate with the truth of its run (module docstring).
+
+    ``excited_utilisation`` is the utilisation from which a sample counts as excited; the
+    goals of issue 4 are scored at the default, :data:`EXCITED_UTILISATION`, and a higher
+    one shows what the score would be where friction is more readable (the benchmark's
+    diagnostics).
+    """
     truth = result.truth
     step = result.scenario.step_time
     errors, settles, settles_step, per_direction, published = [], [], [], [], []
     excited_any = np.zeros(truth.t.size, dtype=bool)
     for est, true, utilisation in ((estimate.mu_x, truth.mu_x, truth.utilisation_x),
                                    (estimate.mu_y, truth.mu_y, truth.utilisation_y)):  # fmt: skip
-        excited = utilisation >= EXCITED_UTILISATION
+        excited = utilisation >= excited_utilisation
         excited_any |= excited
         error = np.interp(truth.t, estimate.t, est) - true
         error[truth.t < estimate.t[0]] = np.nan
