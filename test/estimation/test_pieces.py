@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from tire_eucb.errors import EstimatorSettingsError, InputDataError
-from tire_eucb.estimation.covariance import cap_variances, repair_covariance, upper_sqrt
+from tire_eucb.estimation.covariance import cap_variances, cholesky_lower, repair_covariance, upper_sqrt
 from tire_eucb.estimation.excitation import excitation, sensitivity
 from tire_eucb.estimation.measurement import VehicleMeasurement
 from tire_eucb.estimation.settings import EstimatorSettings
@@ -56,6 +56,15 @@ def test_covariance_repair_and_upper_factor():
     np.testing.assert_allclose(u.T @ u, fixed, atol=1e-9)
     good = np.array([[4.0, 1.0], [1.0, 2.0]])
     np.testing.assert_allclose(upper_sqrt(good).T @ upper_sqrt(good), good)
+
+
+def test_direct_cholesky_is_numpys_factor_and_refuses_an_indefinite_matrix():
+    rng = np.random.default_rng(3)
+    for n in (2, 4, 6):
+        b = rng.standard_normal((n, n)) * rng.uniform(1e-3, 10.0, n)
+        p = b @ b.T + 1e-6 * np.eye(n)
+        assert np.array_equal(cholesky_lower(p), np.linalg.cholesky(p))
+    assert cholesky_lower(np.array([[1.0, 2.0], [2.0, 1.0]])) is None
 
 
 def test_variance_cap_keeps_correlation():

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
+from scipy.linalg import lapack
 
 FloatArray = NDArray[np.float64]
 
@@ -19,13 +20,22 @@ VARIANCE_FLOOR = 1e-10
 """Smallest eigenvalue kept in P [-]: a friction standard deviation of 1e-5, far below any real knowledge."""
 
 
+def cholesky_lower(p: FloatArray) -> FloatArray | None:
+    """Lower triangular L with ``L L^T = P`` (a float64 matrix), or None if P is not positive definite.
+
+    LAPACK's ``dpotrf``, the routine ``numpy.linalg.cholesky`` calls, called directly: the same
+    factor to the bit without numpy's wrapper (1 against 5 us a call on 4 by 4; the filter
+    factors twice a step).
+    """
+    factor, info = lapack.dpotrf(p, lower=1, clean=1)
+    return factor if info == 0 else None
+
+
 def repair_covariance(covariance: ArrayLike) -> FloatArray:
     """Symmetric copy of a covariance; if not positive definite, its eigenvalues floored at :data:`VARIANCE_FLOOR`."""
     p = np.asarray(covariance, dtype=np.float64)
     p = 0.5 * (p + p.T)
-    try:
-        np.linalg.cholesky(p)
-    except np.linalg.LinAlgError:
+    if cholesky_lower(p) is None:
         values, vectors = np.linalg.eigh(p)
         return (vectors * np.maximum(values, VARIANCE_FLOOR)) @ vectors.T
     return p

@@ -246,7 +246,7 @@ class MeasurementModel:
 
         ``cos_d``, ``sin_d`` of the steer angles and ``inv_speed = 1 / max(|V_cx|, v_low)``, per wheel.
         """
-        sign = np.where(slips.reverse, -1.0, 1.0)
+        sign = 1.0 - 2.0 * slips.reverse  # -1 in reverse, 1 forward
         dk = (1.0 + slips.kappa * sign) * inv_speed
         return np.array([[dk * cos_d, dk * sin_d], [-sin_d * inv_speed, cos_d * inv_speed]])
 

@@ -95,7 +95,7 @@ from filterpy.kalman import MerweScaledSigmaPoints, UnscentedKalmanFilter, unsce
 from numpy.typing import NDArray
 from scipy.stats import chi2
 
-from tire_eucb.estimation.covariance import cap_variances, repair_covariance, upper_sqrt
+from tire_eucb.estimation.covariance import cap_variances, cholesky_lower, repair_covariance, upper_sqrt
 from tire_eucb.estimation.excitation import excitation, sensitivity
 from tire_eucb.estimation.force_models import ForceModel, eucb_force_model
 from tire_eucb.estimation.measurement import VehicleMeasurement
@@ -172,6 +172,8 @@ class FrictionEstimator:
         )
         self._relaxed = RelaxedSlips(s.relaxation_longitudinal, s.relaxation_lateral)
         self._n_mu = n_mu = self.layout.size
+        self._mu_x_states = self.layout.mu_x_states.tolist()  # the report's mu_x: the least of them
+        self._mu_y_states = self.layout.mu_y_states.tolist()
         self._velocity_states = s.velocity_correlation > 0.0 and min(s.vx_std, s.vy_std) > 0.0
         n = n_mu + (len(VELOCITY_ERRORS) if self._velocity_states else 0)
         initial = np.zeros(n)
@@ -319,11 +321,11 @@ class FrictionEstimator:
         fails it is repaired (:func:`.covariance.repair_covariance`) and factored again.
         """
         ukf = self._ukf
-        try:
-            u = np.linalg.cholesky(self._sigma_scale * p).T
-        except np.linalg.LinAlgError:
+        lower = cholesky_lower(self._sigma_scale * p)
+        if lower is None:
             p = repair_covariance(p)
-            u = np.linalg.cholesky(self._sigma_scale * p).T
+            lower = np.linalg.cholesky(self._sigma_scale * p)
+        u = lower.T
         ukf.P = p
         x = ukf.x
         ukf.sigmas_f = np.concatenate((x[None], x + u, x - u))
@@ -371,8 +373,7 @@ class FrictionEstimator:
             # errors) are updated as if the unobserved ones were known, S keeps their spread as
             # noise; the unobserved friction states then follow their road (rule 5), never their
             # own weak, model-error dominated sensitivity.
-            jacobian = innovation.jacobian.copy()
-            jacobian[:, ~observed] = 0.0
+            jacobian = innovation.jacobian * observed  # the unobserved columns zeroed
             gain = (ukf.P @ jacobian.T) @ innovation.s_inv
         n_mu = self._n_mu
         unobserved = np.flatnonzero(~observed[:n_mu])
@@ -421,13 +422,14 @@ class FrictionEstimator:
     ) -> EstimateReport:
         n = self._n_mu
         mu = self.mu
+        values = mu.tolist()
         return EstimateReport(
             t=t,
             state_names=self.layout.names,
             mu=mu,
             std=self.std,
-            mu_x=float(mu[self.layout.mu_x_states].min()),
-            mu_y=float(mu[self.layout.mu_y_states].min()),
+            mu_x=min(values[i] for i in self._mu_x_states),
+            mu_y=min(values[i] for i in self._mu_y_states),
             excitation=np.zeros(n) if innovation is None else innovation.excitation[:n],
             observed=np.zeros(n, dtype=bool) if observed is None else observed[:n],
             updated=updated,
