@@ -36,6 +36,22 @@ def test_straight_braking_slip():
     np.testing.assert_allclose(k.sx, -0.1 / 0.9)  # S_x = kappa / (1 + kappa)
 
 
+def test_slip_angle_offset_shifts_alpha_and_the_theoretical_slips_follow():
+    """Braking 10 % at 20 m/s with 2 deg of slip, then the tyre's offset of 0.5 deg on top: by hand,
+    S_x = kappa / (1 + kappa) and S_y = -tan(alpha) / (1 + kappa) (eqs 1-2) at the shifted alpha."""
+    v, alpha, offset = 20.0, np.deg2rad(2.0), np.deg2rad(0.5)
+    omega = 0.9 * v / CAR.wheel_radii()
+    vy = v * np.tan(alpha)  # no yaw, no steer: every wheel centre at (v, vy)
+    plain = wheel_kinematics(CAR, v, vy, 0.0, NO_STEER, omega)
+    shifted = wheel_kinematics(CAR, v, vy, 0.0, NO_STEER, omega, alpha_offset=offset)
+    np.testing.assert_allclose(plain.alpha, alpha)
+    np.testing.assert_allclose(shifted.alpha, alpha + offset)
+    np.testing.assert_allclose(shifted.kappa, -0.1)
+    np.testing.assert_allclose(shifted.sx, -0.1 / 0.9)
+    np.testing.assert_allclose(shifted.sy, -np.tan(alpha + offset) / 0.9)
+    np.testing.assert_allclose(plain.sy, -np.tan(alpha) / 0.9)
+
+
 def test_pure_yaw_on_the_spot():
     r = 0.5  # counter-clockwise: left wheels move backwards, right wheels forwards
     vcx, vcy = wheel_centre_velocities(CAR, 0.0, 0.0, r, NO_STEER)

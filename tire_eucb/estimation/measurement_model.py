@@ -74,7 +74,7 @@ from numpy.typing import ArrayLike, NDArray
 from tire_eucb.estimation.force_models import ForceModel, eucb_force_model
 from tire_eucb.estimation.measurement import VehicleMeasurement
 from tire_eucb.estimation.state import StateLayout
-from tire_eucb.kinematics import V_LOW_DEFAULT, theoretical_from_practical, theoretical_from_tangent
+from tire_eucb.kinematics import V_LOW_DEFAULT, theoretical_from_tangent
 from tire_eucb.models.brush_tire import BrushTire
 from tire_eucb.vehicle.forces import aerodynamic_drag
 from tire_eucb.vehicle.loads import wheel_loads
@@ -191,11 +191,8 @@ class MeasurementModel:
         """
         m, tire = measurement, self.tire
         steer = steer_angles(*m.steer)
-        slips = wheel_kinematics(self.vehicle, m.vx, m.vy, m.yaw_rate, steer, np.asarray(m.wheel_speeds), self.v_low)
-        if tire.alpha_offset != 0.0:
-            alpha = tire.shifted_alpha(slips.alpha)
-            shifted = theoretical_from_practical(slips.kappa, alpha, slips.reverse)
-            slips = slips._replace(alpha=alpha, sx=shifted.sx, sy=shifted.sy)
+        speeds = np.asarray(m.wheel_speeds)
+        slips = wheel_kinematics(self.vehicle, m.vx, m.vy, m.yaw_rate, steer, speeds, self.v_low, tire.alpha_offset)
         fz = wheel_loads(self.vehicle, m.ax, m.ay)
         c = tire.coefficients(fz)
         z = np.array([m.ax, m.ay] + ([m.yaw_acceleration] if m.yaw_acceleration is not None else []))

@@ -21,7 +21,7 @@ from typing import NamedTuple
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from tire_eucb.kinematics import V_LOW_DEFAULT, practical_slips, theoretical_slips
+from tire_eucb.kinematics import V_LOW_DEFAULT, practical_slips, theoretical_from_practical, theoretical_slips
 from tire_eucb.vehicle.parameters import VehicleParameters
 
 FloatArray = NDArray[np.float64]
@@ -127,6 +127,7 @@ def wheel_kinematics(
     steer: ArrayLike,
     wheel_speeds: ArrayLike,
     v_low: float = V_LOW_DEFAULT,
+    alpha_offset: float = 0.0,
 ) -> WheelKinematics:
     """Per-wheel velocities and practical and theoretical slips.
 
@@ -144,6 +145,9 @@ def wheel_kinematics(
         Spin speeds Omega [rad/s], positive rolling forward, shape (..., 4).
     v_low : float
         Low-speed floor of the slip divisors [m/s] (:mod:`tire_eucb.kinematics`).
+    alpha_offset : float
+        The tyre's slip-angle offset [rad] (``BrushTire.alpha_offset``), added to alpha; when it
+        is not 0 the theoretical slips are those of the shifted practical slips (eqs 1-2).
 
     Returns
     -------
@@ -153,7 +157,11 @@ def wheel_kinematics(
     vcx, vcy = wheel_centre_velocities(vehicle, vx, vy, yaw_rate, steer)
     radius = vehicle.wheel_radii()
     practical = practical_slips(vcx, vcy, wheel_speeds, radius, v_low)
-    theoretical = theoretical_slips(vcx, vcy, wheel_speeds, radius, v_low)
-    return WheelKinematics(
-        vcx, vcy, practical.kappa, practical.alpha, theoretical.sx, theoretical.sy, np.asarray(vcx < 0.0)
-    )
+    reverse = np.asarray(vcx < 0.0)
+    if alpha_offset == 0.0:
+        alpha = practical.alpha
+        theoretical = theoretical_slips(vcx, vcy, wheel_speeds, radius, v_low)
+    else:
+        alpha = practical.alpha + alpha_offset
+        theoretical = theoretical_from_practical(practical.kappa, alpha, reverse)
+    return WheelKinematics(vcx, vcy, practical.kappa, alpha, theoretical.sx, theoretical.sy, reverse)
