@@ -129,15 +129,24 @@ def profile_shares(bag: Path, out: Path, params: Path) -> dict[str, float]:
 
 _CHILD = """
 import resource, sys
+from pathlib import Path
 sys.path.insert(0, {root!r})
 from tire_eucb.replay.run import replay_bag
 replay_bag({bag!r}, {out!r}, {params!r})
-print(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss)
+status = Path("/proc/self/status")
+lines = status.read_text().splitlines() if status.exists() else []
+hwm = [line.split()[1] for line in lines if line.startswith("VmHWM:")]
+print(hwm[0] if hwm else resource.getrusage(resource.RUSAGE_SELF).ru_maxrss)
 """
 
 
 def peak_rss_mb(bag: Path, out: Path, params: Path) -> tuple[float, float]:
-    """Peak RSS of a replay in a fresh child process [MB], and its wall time [s]."""
+    """Peak RSS of a replay in a fresh child process [MB], and its wall time [s].
+
+    The child's own high-water mark (``VmHWM`` of ``/proc/self/status``, in kB), not
+    ``ru_maxrss``: on Linux that can carry the parent's resident size over the fork and exec,
+    so a child of a larger benchmark process reported the parent's peak.
+    """
     code = _CHILD.format(root=str(ROOT), bag=str(bag), out=str(out), params=str(params))
     start = time.perf_counter()
     done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
