@@ -12,7 +12,12 @@ so the send and receive times are read from one clock (``time.perf_counter``).
   override), so that a lost message is the node falling behind, not the
   transport; messages sent against force messages received, and the node
   process's CPU share (``/proc/<pid>/stat`` utime + stime over the run, in
-  percent of one core).
+  percent of one core). Where the missing ones went, from the node's own
+  ``/diagnostics`` counters after the run (minus those before it): joint_states it
+  accepted and dropped, forces it withheld and published; so a loss is the node's
+  (dropped by its checks, or withheld), on the way in (sent, never taken: a reader
+  queue of ``qos.depth`` overrun while the node lags) or on the way back (published,
+  not received).
 """
 
 from __future__ import annotations
@@ -48,6 +53,7 @@ class _Bench:
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", DeprecationWarning)
             import rclpy
+            from diagnostic_msgs.msg import DiagnosticArray
             from geometry_msgs.msg import WrenchStamped
             from nav_msgs.msg import Odometry
             from rclpy.context import Context
@@ -67,6 +73,12 @@ class _Bench:
         self.sent: dict[tuple[int, int], float] = {}
         self.received: dict[tuple[int, int], float] = {}
         self.forces = self.node.create_subscription(WrenchStamped, "tire_forces/rr", self._on_force, sub_qos)
+        self.counters: dict[str, int] = {}
+        self.node_counts: dict[str, int] = {}
+        """The change of :attr:`counters` over a run (:func:`_run`)."""
+        """The node's latest ``/diagnostics`` counts: joint_states ``accepted`` and ``dropped`` (by its
+        checks), forces ``withheld`` and ``published``."""
+        self.diagnostics = self.node.create_subscription(DiagnosticArray, "/diagnostics", self._on_diagnostics, qos)
         self.executor = SingleThreadedExecutor(context=self.context)
         self.executor.add_node(self.node)
         self._thread = threading.Thread(target=self.executor.spin, daemon=True)
@@ -75,6 +87,22 @@ class _Bench:
     def _on_force(self, msg: object) -> None:
         now = time.perf_counter()
         self.received[(msg.header.stamp.sec, msg.header.stamp.nanosec)] = now  # type: ignore[attr-defined]
+
+    def _on_diagnostics(self, msg: object) -> None:
+        counters = {}
+        for status in msg.status:  # type: ignore[attr-defined]
+            values = {v.key: v.value for v in status.values}
+            if status.name.endswith(": input joint_states"):
+                counters["accepted"], counters["dropped"] = int(values["accepted"]), int(values["dropped"])
+            elif status.name.endswith(": tire forces"):
+                counters["withheld"], counters["published"] = int(values["withheld"]), int(values["published"])
+        self.counters = counters
+
+    def fresh_counters(self, timeout: float) -> dict[str, int]:
+        """The counts of the next ``/diagnostics`` message (one a second by default); {} if none comes."""
+        self.counters = {}
+        self.wait_for(lambda: bool(self.counters), timeout)
+        return self.counters
 
     def wait_for(self, predicate: Callable[[], bool], timeout: float) -> bool:
         deadline = time.monotonic() + timeout
@@ -156,6 +184,7 @@ def _run(rate: float, seconds: float, overrides: dict[str, object], reliable: bo
             t0 = time.time()
             bench.publish(t0 - period, 0, True)  # odom and imu before the first measured message
             time.sleep(0.2)
+            before = bench.fresh_counters(3.0)
             bench.sent.clear()
             bench.received.clear()
             cpu0, wall0 = cpu_seconds(process.pid), time.perf_counter()
@@ -168,6 +197,8 @@ def _run(rate: float, seconds: float, overrides: dict[str, object], reliable: bo
                 bench.publish(t0 + k * period, k, k % motion_every == 0)
             bench.wait_for(lambda: len(bench.received) >= len(bench.sent), 5.0)
             cpu_share = (cpu_seconds(process.pid) - cpu0) / (time.perf_counter() - wall0)
+            after = bench.fresh_counters(3.0)
+            bench.node_counts = {k: after[k] - before[k] for k in after if k in before}
         finally:
             bench.close()
             _stop(process)
@@ -188,6 +219,13 @@ def node_bench(quick: bool, emit: Callable[[str, float | str, str], None]) -> No
     emit("node_1khz_sent", sent, "joint_states messages (reliable QoS)")
     emit("node_1khz_dropped", sent - len(bench.received), "messages without forces")
     emit("node_1khz_cpu_share", round(100.0 * cpu_share, 1), "% of one core (node process)")
+    counts = bench.node_counts
+    if counts:
+        taken = counts["accepted"] + counts["dropped"]
+        emit("node_1khz_not_received", sent - taken, "joint_states the node never took")
+        emit("node_1khz_rejected", counts["dropped"], "joint_states the node took and dropped (its checks)")
+        emit("node_1khz_withheld", counts["withheld"], "accepted, no forces (the node's reasons in /diagnostics)")
+        emit("node_1khz_lost_back", counts["published"] - len(bench.received), "forces published, not received")
 
 
 if __name__ == "__main__":
