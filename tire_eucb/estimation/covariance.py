@@ -48,10 +48,8 @@ def upper_sqrt(covariance: ArrayLike) -> FloatArray:
     rows of U to the mean, so it needs the upper factor).
     """
     p = np.asarray(covariance, dtype=np.float64)
-    try:
-        return np.linalg.cholesky(0.5 * (p + p.T)).T
-    except np.linalg.LinAlgError:
-        return np.linalg.cholesky(repair_covariance(p)).T
+    lower = cholesky_lower(0.5 * (p + p.T))
+    return (np.linalg.cholesky(repair_covariance(p)) if lower is None else lower).T
 
 
 def cap_variances(covariance: ArrayLike, max_variance: float) -> FloatArray:
