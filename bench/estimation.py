@@ -37,7 +37,7 @@ from dataclasses import fields
 
 from tire_eucb.estimation.ukf import FrictionEstimator
 from tire_eucb.simulation.estimator_files import estimator_vehicle
-from tire_eucb.simulation.evaluation import TRUTH_TYRE, Score, run_pipeline, score
+from tire_eucb.simulation.evaluation import TRUTH_TYRE, EstimateSeries, Score, run_pipeline, score
 from tire_eucb.simulation.friction_floor import FloorSummary, floor_summary, friction_floor
 from tire_eucb.simulation.run import SimulationResult, simulate
 from tire_eucb.simulation.scenarios import SCENARIOS
@@ -91,9 +91,10 @@ def _emit_floor(emit: Callable[[str, float | str, str], None], prefix: str, f: F
         emit(f"{prefix}_unexplained_{axis}", getattr(f, f"unexplained_{axis}"), "samples")
 
 
-def diagnostics(emit: Callable[[str, float | str, str], None], name: str, result: SimulationResult) -> None:
-    """The error-splitting figures of one scenario (module docstring)."""
-    estimate = run_pipeline(result)
+def diagnostics(
+    emit: Callable[[str, float | str, str], None], name: str, result: SimulationResult, estimate: EstimateSeries
+) -> None:
+    """The error-splitting figures of one scenario (module docstring); ``estimate`` is EUCB's on ``result``."""
     for utilisation in HIGHER_UTILISATIONS:
         label = f"estimation_{name}_eucb_from_utilisation_{round(100 * utilisation)}"
         _emit_score(emit, label, score(result, estimate, utilisation))
@@ -124,10 +125,11 @@ def estimation(quick: bool, emit: Callable[[str, float | str, str], None], seed:
             round((time.perf_counter() - start) / result.duration, 3),
             "s/s",
         )
-        for model in models:
-            _emit_score(emit, f"estimation_{name}_{model}", score(result, run_pipeline(result, model)))
+        estimates = {model: run_pipeline(result, model) for model in models}
+        for model, estimate in estimates.items():
+            _emit_score(emit, f"estimation_{name}_{model}", score(result, estimate))
         if not quick:
-            diagnostics(emit, name, result)
+            diagnostics(emit, name, result, estimates["eucb"])
         if name == "mu_step":
             emit("estimator_step_median", round(step_cost_us(result, 300 if quick else 2000), 1), "us")
 

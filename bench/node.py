@@ -74,10 +74,10 @@ class _Bench:
         self.received: dict[tuple[int, int], float] = {}
         self.forces = self.node.create_subscription(WrenchStamped, "tire_forces/rr", self._on_force, sub_qos)
         self.counters: dict[str, int] = {}
-        self.node_counts: dict[str, int] = {}
-        """The change of :attr:`counters` over a run (:func:`_run`)."""
         """The node's latest ``/diagnostics`` counts: joint_states ``accepted`` and ``dropped`` (by its
         checks), forces ``withheld`` and ``published``."""
+        self.node_counts: dict[str, int] = {}
+        """The change of :attr:`counters` over a run (:func:`_run`)."""
         self.diagnostics = self.node.create_subscription(DiagnosticArray, "/diagnostics", self._on_diagnostics, qos)
         self.executor = SingleThreadedExecutor(context=self.context)
         self.executor.add_node(self.node)
