@@ -61,6 +61,8 @@ def read_yaml(path: str | Path, what: str, error: type[TireEucbError]) -> Any:
         text = path.read_text(encoding="utf-8")
     except OSError as err:
         raise error(f"{path}: cannot read {what} ({err.strerror})") from err
+    except UnicodeDecodeError as err:
+        raise error(f"{path}: cannot read {what}: not UTF-8 text (byte {err.start})") from err
     try:
         return yaml.load(text, Loader=NumberFriendlyLoader)  # a SafeLoader subclass: no arbitrary objects
     except yaml.YAMLError as err:

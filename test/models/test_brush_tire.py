@@ -61,6 +61,14 @@ def test_missing_file(tmp_path: Path) -> None:
         load_brush_tire(tmp_path / "nope.yaml")
 
 
+def test_binary_file_is_one_error_not_a_decode_traceback(tmp_path: Path) -> None:
+    path = tmp_path / "tire.yaml"
+    path.write_bytes(b"kx: 1\n" + bytes(range(128, 256)))
+    with pytest.raises(TireFileError, match=r"not UTF-8 text \(byte 6\)") as info:
+        load_brush_tire(path)
+    assert str(path) in str(info.value)
+
+
 def test_optional_keys_and_load_dependence(tmp_path: Path) -> None:
     text = CORE + (
         "mu_sx: 1.2\nmu_sy: 0.9\nh_x: 1.0\nh_y: 1.0\nv_mx: 3.0\nv_my: 3.0\n"

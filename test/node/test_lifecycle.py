@@ -10,7 +10,9 @@ import time
 import pytest
 from rosgraph_msgs.msg import Clock
 
-from .harness import Sample, stamp, wait_until
+from tire_eucb.pipeline.parameters import write_params_file
+
+from .harness import Sample, Streamer, stamp, wait_until
 
 
 @pytest.mark.parametrize("sig", [signal.SIGTERM, signal.SIGINT])
@@ -21,6 +23,52 @@ def test_a_signal_stops_the_node_cleanly(start_node, probe, sig):
     assert node.stop(sig, timeout=5.0) == 0, node.log()
     assert time.monotonic() - started < 5.0
     assert "Traceback" not in node.log()
+
+
+@pytest.mark.parametrize("sig", [signal.SIGTERM, signal.SIGINT])
+@pytest.mark.parametrize("times", [1, 2])
+def test_a_signal_in_the_middle_of_streaming_inputs_stops_the_node_cleanly(start_node, probe, sig, times):
+    # the signal lands while a callback publishes: its publish fails on the shut-down context;
+    # a second one lands while the node is being destroyed
+    node = start_node({"tire_file": ""})
+    probe.wait_for_node()
+    with Streamer(probe):
+        wait_until(lambda: len(probe.forces["fl"]) > 20, 10.0, "forces flowing")
+        if times == 2:
+            node.process.send_signal(sig)
+            time.sleep(0.005)
+        assert node.stop(sig, timeout=5.0) == 0, node.log()
+    assert "Traceback" not in node.log()
+
+
+def test_a_sigint_during_start_up_is_a_clean_stop(tmp_path, ros_domain):
+    params = tmp_path / "params.yaml"
+    write_params_file(params, {"tire_file": ""})
+    for delay in (0.2, 0.7):  # during the imports, and once rclpy is in
+        node = subprocess.Popen(
+            [sys.executable, "-m", "tire_eucb.node.main", "--ros-args", "--params-file", str(params)],
+            stdout=subprocess.PIPE,
+            stderr=subprocess.STDOUT,
+            text=True,
+        )
+        time.sleep(delay)
+        node.send_signal(signal.SIGINT)
+        out, _ = node.communicate(timeout=20.0)
+        assert node.returncode == 0 and "Traceback" not in out, out
+
+
+def test_a_parameter_file_that_is_not_text_is_one_line_and_exit_2(tmp_path, ros_domain):
+    params = tmp_path / "params.yaml"
+    params.write_bytes(b"tire_eucb_node:\n" + bytes(range(128, 256)))
+    run = subprocess.run(
+        [sys.executable, "-m", "tire_eucb.node.main", "--ros-args", "--params-file", str(params)],
+        capture_output=True,
+        text=True,
+        timeout=30.0,
+    )
+    assert run.returncode == 2 and "Traceback" not in run.stderr, run.stderr
+    expected = f"tire_eucb_node: error: {params}: cannot read parameter file: not UTF-8 text (byte 16)"
+    assert run.stderr.strip() == expected
 
 
 @pytest.mark.parametrize(
