@@ -82,9 +82,11 @@ tire_eucb_node:
       max_wheel_speed: 500.0      # rad/s (560 km/h on a 0.31 m tyre)
       max_steer: 1.0              # rad, road-wheel angle
 
-    # A stamp older than the last one by more than this is a time jump (a bag loop, a
-    # restarted simulator): the filter and latest values are reset. A smaller step back is
-    # an out-of-order message and is dropped.
+    # A stamp further than this from the inputs' time (back or forward) is a jump. It is
+    # taken when the next message follows it (back: a bag loop or a restarted simulator, and
+    # the filter and latest values are reset); otherwise it was one bad stamp, and only
+    # that message is dropped. A smaller step back is an out-of-order message and is
+    # dropped. Must exceed every timeout.
     time_jump: 1.0                # s
 
     qos:

@@ -83,6 +83,23 @@ def test_int_for_float_and_initial_mu_zero_means_the_tyre_file():
     assert pipeline_config({"estimator.initial_mu": 0.8, "tire_file": PAPER_TIRE}).settings.initial_mu == 0.8
 
 
+def test_a_parameter_file_with_an_integer_for_a_double_is_refused_as_the_node_refuses_it(tmp_path):
+    path = tmp_path / "p.yaml"
+    path.write_text("tire_eucb_node:\n  ros__parameters:\n    vehicle:\n      mass: 1500\n")
+    with pytest.raises(ParameterError, match=r"'vehicle.mass' is the integer 1500.*write 1500.0") as info:
+        read_params_file(path)
+    assert str(path) in str(info.value)
+    path.write_text("tire_eucb_node:\n  ros__parameters:\n    vehicle: {mass: 1500.0}\n    qos: {depth: 50}\n")
+    values = read_params_file(path)
+    assert values["vehicle.mass"] == 1500.0 and values["qos.depth"] == 50
+
+
+def test_time_jump_must_exceed_every_timeout():
+    with pytest.raises(ParameterError, match=r"'time_jump' \(0.5\) must exceed every input timeout.*timeouts.odom"):
+        pipeline_config({"time_jump": 0.5, "timeouts.odom": 0.8, "tire_file": PAPER_TIRE})
+    assert pipeline_config({"time_jump": 0.9, "timeouts.odom": 0.8, "tire_file": PAPER_TIRE}).time_jump == 0.9
+
+
 def test_write_then_read_round_trip_with_relative_tire_file(tmp_path):
     (tmp_path / "tire.yaml").write_text(Path(PAPER_TIRE).read_text())
     write_params_file(tmp_path / "params.yaml", {"tire_file": "tire.yaml", "vehicle.mass": 1234.5})

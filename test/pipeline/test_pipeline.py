@@ -10,7 +10,7 @@ from estimation.driving import CAR, ROOT, manoeuvre, measure
 from tire_eucb.models.eucb import eucb
 from tire_eucb.pipeline.config import pipeline_config
 from tire_eucb.pipeline.inputs import ImuInput, JointStateInput, OdometryInput
-from tire_eucb.pipeline.pipeline import Pipeline
+from tire_eucb.pipeline.pipeline import Pipeline, StepResult
 from tire_eucb.vehicle.parameters import GRAVITY
 
 PAPER_TIRE = str(ROOT / "config" / "tires" / "paper_sim.yaml")  # the tyre driving.py measures with
@@ -102,7 +102,6 @@ def test_wheels_and_steering_in_separate_messages_sharing_a_stamp():
         (lambda j: JointStateInput(j.stamp, j.names, j.positions[:5], j.velocities), "position has"),
         (lambda j: JointStateInput(j.stamp, j.names, j.positions, [1e5, *j.velocities[1:]]),
          "implausible wheel speed"),
-        (lambda j: JointStateInput(j.stamp, ["other_joint"], [0.0], [0.0]), "none of the configured"),
         (lambda j: JointStateInput(j.stamp - 0.5, j.names, j.positions, j.velocities), "out-of-order stamp"),
         (lambda j: JointStateInput(math.nan, j.names, j.positions, j.velocities), "non-finite stamp"),
     ],
@@ -116,6 +115,20 @@ def test_bad_joint_states_are_dropped_counted_and_the_next_good_one_used(mutate,
     result = p.process(mutate(joints))
     assert result.forces is None and result.dropped is not None and result.dropped.startswith(reason)
     assert sum(p.health(T0 + 0.2).inputs["joint_states"].dropped.values()) == 1
+    assert p.process(joints).forces is not None
+
+
+def test_joint_states_of_other_joints_are_ignored_and_counted_not_dropped():
+    p = make_pipeline()
+    feed(p, T0, T0 + 0.2)
+    odom, imu, joints = messages(T0 + 0.2)
+    p.process(odom)
+    p.process(imu)
+    arm = JointStateInput(T0 + 0.2, ["shoulder_joint", "elbow_joint"], [0.1, 0.2], [math.nan, 0.0])
+    result = p.process(arm)  # another publisher on a shared topic; its NaN is none of our business
+    assert result == StepResult()
+    status = p.health(T0 + 0.2).inputs["joint_states"]
+    assert status.ignored == 1 and not status.dropped and status.accepted == 20
     assert p.process(joints).forces is not None
 
 
@@ -173,13 +186,60 @@ def test_a_backwards_time_jump_resets_and_starts_again():
     assert p.filter_steps == 150
     moved = p.latest_estimate.mu
     odom, imu, joints = messages(T0)  # the bag loops back to its start
-    first = p.process(odom)
-    assert first.reset and first.dropped is None and p.resets == 1
+    first = p.process(odom)  # one message cannot tell a loop from a bad stamp: held
+    assert first == StepResult(held=True) and p.resets == 0
+    second = p.process(imu)  # it jumped with it: a loop
+    assert second.reset and second.dropped is None and p.resets == 1
     assert p.latest_estimate is None and np.allclose(p.estimator.mu, 0.5)
     assert not np.allclose(moved, 0.5)
-    p.process(imu)
-    assert p.process(joints).forces is not None
+    assert p.process(joints).forces is not None  # the held odom was taken after the reset
     assert p.health(T0).inputs["odom"].accepted == 151  # counts stay
+    assert not any(status.dropped for status in p.health(T0).inputs.values())
+
+
+@pytest.mark.parametrize(
+    ("topic", "stamp"),
+    [("odom", 0.0), ("imu", T0 + 0.5 - 100.0), ("joint_states", T0 + 3600.0), ("odom", 2.0**31 - 1.0)],
+)
+def test_one_message_with_a_wild_stamp_is_dropped_alone_and_the_estimate_kept(topic, stamp):
+    p = make_pipeline(**{"estimator.initial_mu": 0.5})
+    feed(p, T0, T0 + 0.5)
+    before = p.estimator.mu.copy()
+    odom, imu, joints = messages(T0 + 0.5)
+    bad = {"odom": odom, "imu": imu, "joint_states": joints}[topic]
+    assert p.process(replace(bad, stamp=stamp)).held
+    results = feed(p, T0 + 0.5, T0 + 1.0)
+    assert p.resets == 0
+    # the next message (feed gives odom first) continues the inputs' time: the held one was the outlier
+    assert results[0].discarded[0] == topic and "did not follow it" in results[0].discarded[1]
+    assert sum(r.forces is not None for r in results) == 50  # no output lost after it
+    dropped = p.health(T0 + 1.0).inputs[topic].dropped
+    assert dropped == {"stamp jumped away from the other inputs and the next message did not follow it": 1}
+    assert not np.allclose(p.estimator.mu, 0.5) and np.abs(p.estimator.mu - before).max() < 0.3
+
+
+def test_a_second_publisher_on_another_clock_is_dropped_and_the_filter_runs():
+    p = make_pipeline()
+    results = []
+    for k in range(100):  # odom from a second source, stamped 100 s behind, between the good messages
+        t = T0 + 0.01 * k
+        odom, imu, joints = messages(t)
+        results += [p.process(odom), p.process(replace(odom, stamp=t - 100.0)), p.process(imu), p.process(joints)]
+    assert p.resets == 0 and p.filter_steps == 100 and p.forces_published == 100
+    status = p.health(T0 + 1.0).inputs["odom"]
+    assert status.accepted == 100 and sum(status.dropped.values()) == 100  # each one shown up by the next imu
+    assert sum(r.discarded == ("odom", r.discarded[1]) for r in results if r.discarded) == 100
+
+
+def test_a_pause_in_the_stamps_is_taken_without_a_reset():
+    p = make_pipeline(**{"estimator.initial_mu": 0.5})
+    feed(p, T0, T0 + 0.5)
+    mu = p.estimator.mu.copy()
+    results = feed(p, T0 + 5.0, T0 + 5.5)  # the recording paused for 4.5 s
+    assert results[0].held and not any(r.reset for r in results) and p.resets == 0
+    assert sum(r.forces is not None for r in results) == 50
+    assert not any(status.dropped for status in p.health(T0 + 5.5).inputs.values())
+    assert np.abs(p.estimator.mu - mu).max() < 0.3  # continued, not restarted from 0.5
 
 
 def test_reconfigure_takes_effect_and_restarts_the_filter():

@@ -19,9 +19,9 @@ the executor, after a stall, drains the three queues at different paces.
 
 A dropped message or withheld output is logged as a warning at most once per
 ``diagnostics.warn_throttle`` seconds per kind of reason, and counted in
-``/diagnostics``. A backwards jump of the node clock (a bag played in a loop
+``/diagnostics``; so are resets. A backwards jump of the node clock (a bag played in a loop
 with ``/clock``) resets the pipeline if it holds inputs stamped after the new
-time; the pipeline resets itself on a backwards jump of the stamps.
+time; the pipeline resets itself on a confirmed backwards jump of the stamps.
 """
 
 from __future__ import annotations
@@ -172,7 +172,7 @@ class TireEucbNode(Node):
         msg, value = item
         result = self._pipeline.process(value)
         if isinstance(msg, Odometry):
-            if result.dropped is None:
+            if result.dropped is None and not result.held:
                 self._body_frame = msg.child_frame_id
             self._handle("odom", result, msg.header.stamp)
         else:
@@ -181,7 +181,10 @@ class TireEucbNode(Node):
     def _handle(self, topic: str, result: StepResult, stamp: Time) -> None:
         """Publish what one input message produced, and warn about what it did not."""
         if result.reset:
-            self.get_logger().warning(f"{topic}: stamp jumped back by more than time_jump: pipeline reset")
+            self._warn("reset", f"{topic}: stamps jumped back by more than time_jump: pipeline reset")
+        if result.discarded is not None:
+            held_topic, reason = result.discarded
+            self._warn(f"{held_topic}: {reason_kind(reason)}", f"{held_topic}: dropped: {reason}")
         if result.dropped is not None:
             self._warn(f"{topic}: {reason_kind(result.dropped)}", f"{topic}: dropped: {result.dropped}")
         if result.withheld is not None:
@@ -217,7 +220,7 @@ class TireEucbNode(Node):
         now = self.get_clock().now().nanoseconds * 1e-9
         latest = [m.last_stamp for m in self._pipeline.monitors.values() if m.last_stamp is not None]
         if latest and max(latest) > now:
-            self.get_logger().warning(f"clock jumped back by {-jump.delta.nanoseconds * 1e-9:.3f} s: pipeline reset")
+            self._warn("reset", f"clock jumped back by {-jump.delta.nanoseconds * 1e-9:.3f} s: pipeline reset")
             self._order.clear()
             self._pipeline.reset()
 

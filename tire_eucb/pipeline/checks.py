@@ -15,17 +15,24 @@ from tire_eucb.pipeline.config import PipelineConfig
 from tire_eucb.pipeline.inputs import ImuInput, JointStateInput, OdometryInput
 
 
+def holds_configured_joints(msg: JointStateInput, config: PipelineConfig) -> bool:
+    """The message names at least one configured wheel or steer joint.
+
+    One that names none is another publisher's on a shared ``joint_states`` topic (an
+    arm, a suspension): the pipeline ignores it and counts it, it is no fault.
+    """
+    names = set(msg.names)
+    return any(n in names for n in (*config.wheel_joints, *config.steer_joints))
+
+
 def check_joint_states(msg: JointStateInput, config: PipelineConfig) -> str | None:
-    """Why a joint_states message is unusable, or None.
+    """Why a joint_states message that holds configured joints is unusable, or None.
 
     A message may hold the wheels, the steer joints, both, or other joints as well.
-    One holding neither a wheel nor a steer joint is dropped.
     """
     names = list(msg.names)
     wheels = [n in names for n in config.wheel_joints]
     steers = [n in names for n in config.steer_joints]
-    if not any(wheels) and not any(steers):
-        return "none of the configured wheel or steer joints in the message"
     if any(wheels) and not all(wheels):
         missing = [n for n, present in zip(config.wheel_joints, wheels, strict=True) if not present]
         return f"wheel joints missing: {', '.join(missing)}"

@@ -108,7 +108,8 @@ def pipeline_config(values: Mapping[str, Any], source: str = "parameters") -> Pi
     ------
     ParameterError
         On an unknown or invalid parameter, an unreadable or invalid tyre file,
-        or an inconsistent combination (``mu_max <= mu_min``); the message names it.
+        or an inconsistent combination (``mu_max <= mu_min``, ``time_jump`` not above every
+        input timeout); the message names it.
     """
     v = check_values(values, source)
     try:
@@ -120,6 +121,13 @@ def pipeline_config(values: Mapping[str, Any], source: str = "parameters") -> Pi
         tire = load_brush_tire(tire_file)
     except TireEucbError as err:
         raise ParameterError(f"parameter 'tire_file': {err}") from None
+    timeouts = {topic: float(v[f"timeouts.{topic}"]) for topic in TOPICS}  # type: ignore[arg-type]
+    slowest = max(timeouts, key=timeouts.__getitem__)
+    if float(v["time_jump"]) <= timeouts[slowest]:  # type: ignore[arg-type]
+        raise ParameterError(
+            f"parameter 'time_jump' ({v['time_jump']}) must exceed every input timeout "
+            f"(timeouts.{slowest} is {timeouts[slowest]}): after a jump the inputs from before it must be stale"
+        )
     settings_keys = [f.name for f in fields(EstimatorSettings)]
     settings_values = {k: v[f"estimator.{k}"] for k in settings_keys if f"estimator.{k}" in v}
     if settings_values.get("initial_mu") == 0.0:
@@ -138,7 +146,7 @@ def pipeline_config(values: Mapping[str, Any], source: str = "parameters") -> Pi
         steer_joints=tuple(v["joints.steer"]),  # type: ignore[arg-type]
         wheel_frames=tuple(v["frames.wheels"]),  # type: ignore[arg-type]
         estimator_period=1.0 / float(v["estimator.rate"]),
-        timeouts={topic: float(v[f"timeouts.{topic}"]) for topic in TOPICS},  # type: ignore[arg-type]
+        timeouts=timeouts,
         limits=InputLimits(**{f.name: float(v[f"limits.{f.name}"]) for f in fields(InputLimits)}),  # type: ignore[arg-type]
         time_jump=float(v["time_jump"]),  # type: ignore[arg-type]
         values=v,

@@ -137,11 +137,13 @@ def _input_status(
         ("accepted", str(status.accepted)),
         ("dropped", str(sum(status.dropped.values()))),
         *((f"dropped: {kind}", str(count)) for kind, count in sorted(status.dropped.items())),
+        *([("ignored: none of the configured joints", str(status.ignored))] if status.ignored else []),
     ]
     old = {} if previous is None else previous.dropped
     recent = {kind: count - old.get(kind, 0) for kind, count in status.dropped.items() if count > old.get(kind, 0)}
     if status.age is None:
-        return DiagnosticRecord(name, Level.STALE, "no message yet", node_name, values)
+        others = f" ({status.ignored} without the configured joints ignored)" if status.ignored else ""
+        return DiagnosticRecord(name, Level.STALE, f"no message yet{others}", node_name, values)
     if status.stale:
         return DiagnosticRecord(name, Level.STALE, f"stale: no message for {status.age:.3f} s", node_name, values)
     if recent:

@@ -31,6 +31,8 @@ class InputMonitor:
     """Messages dropped, by kind of reason (the reason's text up to its first number)."""
     stamps: deque[float] = field(default_factory=lambda: deque(maxlen=RATE_WINDOW))
     """Latest accepted stamps."""
+    ignored: int = 0
+    """Messages that were not for the pipeline (joint_states naming none of the configured joints)."""
 
     @property
     def last_stamp(self) -> float | None:
@@ -41,6 +43,10 @@ class InputMonitor:
         """Count a used message."""
         self.accepted += 1
         self.stamps.append(stamp)
+
+    def ignore(self) -> None:
+        """Count a message that was not for the pipeline."""
+        self.ignored += 1
 
     def drop(self, reason: str) -> None:
         """Count a dropped message under the kind of its reason."""
@@ -65,6 +71,7 @@ class InputMonitor:
         return InputStatus(
             accepted=self.accepted,
             dropped=dict(self.dropped),
+            ignored=self.ignored,
             rate=rate,
             age=age,
             stale=age is None or age > self.timeout,
@@ -79,6 +86,8 @@ class InputStatus:
     """Messages used so far."""
     dropped: dict[str, int]
     """Messages dropped so far, by kind of reason."""
+    ignored: int
+    """Messages not for the pipeline so far (:attr:`InputMonitor.ignored`)."""
     rate: float
     """Recent rate of accepted messages [Hz], 0 with fewer than two."""
     age: float | None

@@ -138,8 +138,8 @@ PARAMETERS: tuple[ParameterSpec, ...] = (
     ParameterSpec("limits.max_acceleration", 50.0, "largest plausible |a_x|, |a_y| from imu [m/s^2]", 1.0, 1000.0),
     ParameterSpec("limits.max_wheel_speed", 500.0, "largest plausible |wheel spin speed| [rad/s]", 1.0, 10000.0),
     ParameterSpec("limits.max_steer", 1.0, "largest plausible |road-wheel steer angle| [rad]", 0.01, 1.6),
-    ParameterSpec("time_jump", 1.0, "a stamp this much older than the last one is a time jump (bag loop): "
-                  "reset; a smaller step back is an out-of-order message: dropped [s]", 1e-3, 1e6),
+    ParameterSpec("time_jump", 1.0, "a stamp this far from the inputs' time is a jump, taken if the next "
+                  "message follows it (back: a bag loop, reset), else dropped; above the timeouts [s]", 1e-3, 1e6),
     ParameterSpec("qos.reliable", False, "subscribe reliable instead of best effort (sensor-data QoS)"),
     ParameterSpec("qos.depth", 10, "subscription queue depth", 1, 10000),
     ParameterSpec("diagnostics.period", 1.0, "period of /diagnostics [s]", 0.01, 60.0),
@@ -188,7 +188,9 @@ def read_params_file(path: str | Path, node_name: str = NODE_NAME) -> dict[str, 
     ------
     ParameterError
         If the file cannot be read, has no section for the node, or holds an
-        unknown or invalid parameter.
+        unknown or invalid parameter, or an integer where the node declares a
+        double (rclpy would refuse the file; :meth:`ParameterSpec.check` alone
+        takes it, for values set from Python).
     """
     path = Path(path)
     data = read_yaml(path, "parameter file", ParameterError)
@@ -204,6 +206,14 @@ def read_params_file(path: str | Path, node_name: str = NODE_NAME) -> dict[str, 
             raise ParameterError(f"{path}: section {key!r} has no ros__parameters mapping")
         flat.update(_flatten(section["ros__parameters"]))
     flat.pop("use_sim_time", None)
+    for name, value in flat.items():
+        spec = SPECS.get(name)
+        if spec is not None and type(spec.default) is float and type(value) is int:
+            # rclpy declares the parameter a double and refuses the file: the replay must too
+            raise ParameterError(
+                f"{path}: parameter {name!r} is the integer {value}, and ROS parameters are typed: "
+                f"write {value}.0 (the node refuses an integer for a double)"
+            )
     return resolve_tire_file(check_values(flat, str(path)), path.parent)
 
 

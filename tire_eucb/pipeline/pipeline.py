@@ -25,14 +25,27 @@ value of each input and, on each wheel-speed message:
 
 Every message is checked first (:mod:`.checks`); a bad one is dropped with its
 reason and counted. Stamps: per input, a stamp older than the last accepted one
-is out of order and dropped, unless it is older by more than ``time_jump``: a
-bag loop or a restarted simulator, which resets the pipeline (filter, latest
-values; the counts stay). A wheel-speed and a steer-angle message may share a
-stamp.
+is out of order and dropped. A wheel-speed and a steer-angle message may share a
+stamp. A stamp more than ``time_jump`` away from the inputs' time (the latest
+stamp accepted on any input), back or forward, is a *jump*: a bag loop, a
+restarted simulator, a recording paused, or one corrupt stamp (zero, an hour
+ahead) or a second publisher on another clock. One message cannot tell these
+apart, so a jumped message is held (:attr:`StepResult.held`) and the next
+message decides:
+
+- it jumped too, to within ``time_jump`` of the held one: the jump is real. A jump
+  back resets the pipeline (filter, latest values; the counts stay); then the held
+  message and this one are taken. The held one gives no output of its own: the
+  inputs it would be combined with are from before the jump, older than
+  ``time_jump``, which exceeds every input timeout (:func:`.config.pipeline_config`);
+- it did not: the held message was the outlier and is dropped with its reason
+  (:attr:`StepResult.discarded`), and this one is taken as usual. A single bad
+  stamp costs that message only, not the friction estimate.
 """
 
 from __future__ import annotations
 
+import math
 from collections import Counter
 from dataclasses import dataclass, replace
 
@@ -43,7 +56,7 @@ from tire_eucb.estimation.measurement import VehicleMeasurement
 from tire_eucb.estimation.measurement_model import StepContext
 from tire_eucb.estimation.report import EstimateReport
 from tire_eucb.estimation.ukf import FrictionEstimator
-from tire_eucb.pipeline.checks import check_imu, check_joint_states, check_odometry
+from tire_eucb.pipeline.checks import check_imu, check_joint_states, check_odometry, holds_configured_joints
 from tire_eucb.pipeline.config import PipelineConfig
 from tire_eucb.pipeline.health import NON_FINITE_FORCE, InputMonitor, PipelineHealth, reason_kind
 from tire_eucb.pipeline.inputs import ImuInput, JointStateInput, OdometryInput, PipelineInput
@@ -91,7 +104,11 @@ class StepResult:
     withheld: str | None = None
     """Why an accepted wheel-speed message gave no forces (a stale input)."""
     reset: bool = False
-    """The message's stamp was a time jump: the pipeline was reset before it."""
+    """The message confirmed a time jump back: the pipeline was reset before it."""
+    held: bool = False
+    """The message's stamp jumped (module docstring): held until the next message decides."""
+    discarded: tuple[str, str] | None = None
+    """``(topic, reason)`` of a held message this one showed to be an outlier, dropped."""
 
 
 class Pipeline:
@@ -125,6 +142,7 @@ class Pipeline:
         self._last_filter_stamp: float | None = None
         self._pending: tuple[float, VehicleMeasurement, StepContext] | None = None
         self.latest_estimate: EstimateReport | None = None
+        self._held: PipelineInput | None = None
         for monitor in self.monitors.values():
             monitor.restart()
 
@@ -155,11 +173,67 @@ class Pipeline:
     def receive(self, msg: PipelineInput) -> StepResult:
         """Take one input message and return its outputs but the filter step, which it may make due."""
         self._pending = None
+        topic = _topic(msg)
+        if isinstance(msg, JointStateInput) and not holds_configured_joints(msg, self.config):
+            self.monitors["joint_states"].ignore()  # another publisher's joints: not ours to judge
+            return StepResult()
+        reason = self._check(msg)
+        if reason is not None:  # a bad message says nothing about time: checked before its stamp counts
+            return self._drop(topic, reason)
+        if not math.isfinite(msg.stamp):
+            return self._drop(topic, f"non-finite stamp {msg.stamp!r}")
+        held, self._held = self._held, None
+        jumped = self._jump(msg.stamp) is not None
+        if held is not None:
+            if jumped and abs(msg.stamp - held.stamp) <= self.config.time_jump:  # the jump is real
+                back = self._jump(held.stamp) < 0  # type: ignore[operator]
+                if back:
+                    self.reset()
+                self._take(held)  # no output of its own (module docstring)
+                return replace(self._take(msg), reset=back)
+            discarded = self._discard(held)
+            if not jumped:
+                return replace(self._take(msg), discarded=discarded)
+            self._held = msg
+            return StepResult(held=True, discarded=discarded)
+        if jumped:
+            self._held = msg
+            return StepResult(held=True)
+        return self._take(msg)
+
+    def _check(self, msg: PipelineInput) -> str | None:
+        if isinstance(msg, JointStateInput):
+            return check_joint_states(msg, self.config)
+        if isinstance(msg, OdometryInput):
+            return check_odometry(msg, self.config)
+        return check_imu(msg, self.config)
+
+    def _take(self, msg: PipelineInput) -> StepResult:
+        """A checked message whose stamp is continuous with the inputs' time."""
         if isinstance(msg, JointStateInput):
             return self._joint_states(msg)
         if isinstance(msg, OdometryInput):
-            return self._accept_motion(msg, "odom", check_odometry(msg, self.config))
-        return self._accept_motion(msg, "imu", check_imu(msg, self.config))
+            return self._accept_motion(msg, "odom")
+        return self._accept_motion(msg, "imu")
+
+    def _jump(self, stamp: float) -> float | None:
+        """How far ``stamp`` is from the inputs' time if that is more than ``time_jump`` [s], else None."""
+        stamps = [m.last_stamp for m in self.monitors.values() if m.last_stamp is not None]
+        if not stamps:
+            return None
+        now = max(stamps)
+        return stamp - now if abs(stamp - now) > self.config.time_jump else None
+
+    def _discard(self, held: PipelineInput) -> tuple[str, str]:
+        """Drop a held message that the next one did not follow; its topic and reason."""
+        jump = self._jump(held.stamp)
+        reason = (
+            f"stamp jumped away from the other inputs and the next message did not follow it: "
+            f"{held.stamp!r} s, {jump:+.3f} s from them"
+        )
+        topic = _topic(held)
+        self.monitors[topic].drop(reason)
+        return topic, reason
 
     def health(self, now: float) -> PipelineHealth:
         """The health snapshot at input time ``now`` (:mod:`.health`)."""
@@ -173,46 +247,34 @@ class Pipeline:
             estimate=self.latest_estimate,
         )
 
-    def _stamp_problem(self, topic: str, stamp: float) -> tuple[str | None, bool]:
-        """(why the stamp is unusable, whether it is a time jump that reset the pipeline)."""
-        if not np.isfinite(stamp):
-            return f"non-finite stamp {stamp!r}", False
+    def _stamp_problem(self, topic: str, stamp: float) -> str | None:
+        """Why the stamp is unusable on ``topic``: not after the last accepted one (out of order)."""
         last = self.monitors[topic].last_stamp
         if last is None or stamp > last:
-            return None, False
-        if stamp < last - self.config.time_jump:
-            self.reset()
-            return None, True
-        return f"out-of-order stamp {stamp!r} not after {last!r}", False
+            return None
+        return f"out-of-order stamp {stamp!r} not after {last!r}"
 
-    def _drop(self, topic: str, reason: str, reset: bool = False) -> StepResult:
+    def _drop(self, topic: str, reason: str) -> StepResult:
         self.monitors[topic].drop(reason)
-        return StepResult(dropped=reason, reset=reset)
+        return StepResult(dropped=reason)
 
-    def _accept_motion(self, msg: OdometryInput | ImuInput, topic: str, reason: str | None) -> StepResult:
-        if reason is not None:  # a bad message says nothing about time: checked before its stamp can reset
-            return self._drop(topic, reason)
-        problem, reset = self._stamp_problem(topic, msg.stamp)
+    def _accept_motion(self, msg: OdometryInput | ImuInput, topic: str) -> StepResult:
+        problem = self._stamp_problem(topic, msg.stamp)
         if problem is not None:
-            return self._drop(topic, problem, reset)
+            return self._drop(topic, problem)
         self.monitors[topic].accept(msg.stamp)
         if isinstance(msg, OdometryInput):
             self._odom = msg
         else:
             self._imu = msg
-        return StepResult(reset=reset)
+        return StepResult()
 
     def _joint_states(self, msg: JointStateInput) -> StepResult:
         config = self.config
-        reason = check_joint_states(msg, config)
-        if reason is not None:
-            return self._drop("joint_states", reason)
         names = list(msg.names)
         has_wheels = config.wheel_joints[0] in names
-        has_steer = config.steer_joints[0] in names
-        reset = False
-        if has_steer:
-            problem, reset = self._stamp_problem(STEER, msg.stamp)
+        if config.steer_joints[0] in names:
+            problem = self._stamp_problem(STEER, msg.stamp)
             if problem is not None and not has_wheels:
                 return self._drop("joint_states", problem)
             if problem is None:
@@ -220,19 +282,18 @@ class Pipeline:
                 fl, fr = (float(msg.positions[names.index(n)]) for n in config.steer_joints)
                 self._steer = (fl, fr)
         if not has_wheels:
-            return StepResult(reset=reset)
-        problem, jumped = self._stamp_problem("joint_states", msg.stamp)
-        reset = reset or jumped
+            return StepResult()
+        problem = self._stamp_problem("joint_states", msg.stamp)
         if problem is not None:
-            return self._drop("joint_states", problem, reset)
+            return self._drop("joint_states", problem)
         self.monitors["joint_states"].accept(msg.stamp)
         speeds = [float(msg.velocities[names.index(n)]) for n in config.wheel_joints]
-        return self._wheel_step(msg.stamp, speeds, reset)
+        return self._wheel_step(msg.stamp, speeds)
 
-    def _wheel_step(self, t: float, speeds: list[float], reset: bool) -> StepResult:
+    def _wheel_step(self, t: float, speeds: list[float]) -> StepResult:
         withheld = self._stale_input(t)
         if withheld is not None:
-            return self._withhold(withheld, reason_kind(withheld), reset)
+            return self._withhold(withheld, reason_kind(withheld))
         odom, imu, steer = self._odom, self._imu, self._steer
         assert odom is not None and imu is not None and steer is not None  # fresh means received
         vx, vy = _velocity_at(odom, imu, t)
@@ -248,9 +309,9 @@ class Pipeline:
         fx, fy = model.wheel_forces(self.estimator.mu, context)
         forces = WheelForces(t, fx, fy, context.fz, context.slips.kappa, context.slips.alpha)
         if not np.isfinite((fx, fy, context.fz, forces.kappa, forces.alpha)).all():
-            return self._withhold("the tyre model gave a non-finite force", NON_FINITE_FORCE, reset)
+            return self._withhold("the tyre model gave a non-finite force", NON_FINITE_FORCE)
         self.forces_published += 1
-        return StepResult(forces=forces, reset=reset)
+        return StepResult(forces=forces)
 
     def run_filter(self) -> EstimateReport | None:
         """The filter step the last :meth:`receive` made due, if any (module docstring, step 4)."""
@@ -264,10 +325,10 @@ class Pipeline:
         self.latest_estimate = report
         return report
 
-    def _withhold(self, reason: str, kind: str, reset: bool) -> StepResult:
+    def _withhold(self, reason: str, kind: str) -> StepResult:
         """No forces for an accepted wheel-speed message: counted under ``kind``."""
         self.forces_withheld[kind] += 1
-        return StepResult(withheld=reason, reset=reset)
+        return StepResult(withheld=reason)
 
     def _stale_input(self, t: float) -> str | None:
         for topic in ("odom", "imu", STEER):
@@ -297,3 +358,10 @@ def _velocity_at(odom: OdometryInput, imu: ImuInput, t: float) -> tuple[float, f
 def _timeouts(config: PipelineConfig) -> dict[str, float]:
     """Staleness timeout of each monitor: the input topics, and the steer angles with joint_states'."""
     return {**config.timeouts, STEER: config.timeouts["joint_states"]}
+
+
+def _topic(msg: PipelineInput) -> str:
+    """The input topic a message came on."""
+    if isinstance(msg, JointStateInput):
+        return "joint_states"
+    return "odom" if isinstance(msg, OdometryInput) else "imu"

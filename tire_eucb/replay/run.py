@@ -144,7 +144,7 @@ class _Replay:
             self._start(stamp)
         self.stats.quality[record.role].add(stamp_ns)
         result = self.pipeline.process(value)  # type: ignore[arg-type]
-        if record.role == "odom" and result.dropped is None:
+        if record.role == "odom" and result.dropped is None and not result.held:
             self.outputs.body_frame = record.child_frame_id
         forces, report = result.forces, result.estimate
         if forces is not None:
