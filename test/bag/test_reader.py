@@ -2,15 +2,18 @@
 
 from __future__ import annotations
 
+import struct
 from pathlib import Path
 
 import numpy as np
 import pytest
+from rosbags.rosbag2 import CompressionFormat, CompressionMode, StoragePlugin, Writer
 
 from tire_eucb.bag.messages import (
     IMU,
     JOINT_STATE,
     ODOMETRY,
+    TYPESTORE,
     VECTOR3_STAMPED,
     imu,
     joint_state,
@@ -124,15 +127,58 @@ def test_not_a_bag(tmp_path: Path, make: str) -> None:
 
 
 def test_truncated_mcap_keeps_what_was_written(tmp_path: Path) -> None:
-    bag = write_bag(tmp_path / "bag", n=3000)
+    bag = write_bag(tmp_path / "bag", n=3000)  # several chunks
     storage = bag / "bag.mcap"
     data = storage.read_bytes()
     storage.write_bytes(data[: len(data) // 2])
     with BagReader(bag) as reader:
         records = list(reader.records())
-        assert any("from its start up to the first incomplete record" in w for w in reader.warnings)
+        assert any("record by record from its start" in w for w in reader.warnings)
+        assert f"(of {len(data) // 2})" in reader.stopped
     assert 1000 < len(records) < 12000
     assert [r.log_time for r in records] == sorted(r.log_time for r in records)
+
+
+@pytest.mark.parametrize("compression", ["none", "zstd"])
+def test_a_recording_of_one_chunk_cut_short_keeps_the_messages_before_the_cut(tmp_path: Path, compression) -> None:
+    # a short recording is one chunk (rosbags closes one at 1 MiB), schemas and channels inside it
+    bag = tmp_path / "bag"
+    writer = Writer(bag, version=9, storage_plugin=StoragePlugin.MCAP)
+    if compression == "zstd":
+        writer.set_compression(CompressionMode.STORAGE, CompressionFormat.ZSTD)
+    with writer:
+        conn = writer.add_connection("/imu", IMU, typestore=TYPESTORE)
+        for k in range(2000):
+            t = T0 + 0.01 * k
+            raw = TYPESTORE.serialize_cdr(imu(t, (0.01 * k, 0.0, 9.81), (0.0, 0.0, 0.1)), IMU)
+            writer.write(conn, stamp_ns(t), raw)
+    storage = bag / "bag.mcap"
+    data = storage.read_bytes()
+    assert data[43] == 0x06  # the chunk record, after the magic and the header record
+    (length,) = struct.unpack("<Q", data[44:52])
+    storage.write_bytes(data[: 52 + length // 2])  # cut in the middle of the chunk
+    with BagReader(bag) as reader:
+        assert reader.present("imu")
+        records = list(reader.records())
+        assert "the file ends inside the record at byte 43" in reader.stopped
+    # every complete message before the cut; with zstd, up to the last complete block (128 KiB)
+    low = 550 if compression == "zstd" else 990
+    assert low < len(records) <= 1000
+    assert [r.value.ax for r in records] == pytest.approx([0.01 * k for k in range(len(records))])
+
+
+def test_an_overwritten_stretch_of_an_indexed_mcap_is_reported_with_what_was_read(tmp_path: Path) -> None:
+    bag = write_bag(tmp_path / "bag", n=300)  # one chunk: rosbags skips the rest of it without an error
+    storage = bag / "bag.mcap"
+    data = bytearray(storage.read_bytes())
+    middle = len(data) // 2
+    data[middle : middle + 4096] = bytes(range(256)) * 16
+    storage.write_bytes(bytes(data))
+    with BagReader(bag) as reader:
+        records = list(reader.records())
+        assert reader.stopped is not None and "damaged after log time" in reader.stopped
+        assert f"{len(records)} of the 1200 messages the bag's index counts" in reader.stopped
+    assert 300 < len(records) < 900
 
 
 def test_corrupt_bytes_in_an_mcap_chunk_end_or_skip_cleanly(tmp_path: Path) -> None:
@@ -147,6 +193,32 @@ def test_corrupt_bytes_in_an_mcap_chunk_end_or_skip_cleanly(tmp_path: Path) -> N
         problems = reader.stopped or "; ".join(reader.warnings)
     assert 0 < len(records) < 12000
     assert problems
+
+
+@pytest.mark.parametrize("text", ["foo: [\n", ""])
+def test_an_unreadable_metadata_file_reads_the_storage_file_alone(tmp_path: Path, text: str) -> None:
+    bag = write_bag(tmp_path / "bag")
+    (bag / "metadata.yaml").write_text(text)
+    with BagReader(bag) as reader:
+        assert sum(1 for _ in reader.records()) == 200
+        assert reader.stopped is None
+        assert len(reader.warnings) == 1 and reader.warnings[0].endswith("; read bag.db3 alone".replace("db3", "mcap"))
+        assert "\n" not in reader.warnings[0]
+
+
+def test_sqlite_file_with_a_page_overwritten_keeps_the_rows_before_it(tmp_path: Path) -> None:
+    bag = write_bag(tmp_path / "bag", "sqlite3", n=1000)
+    storage = bag / "bag.db3"
+    data = bytearray(storage.read_bytes())
+    middle = len(data) // 2 // 4096 * 4096
+    data[middle : middle + 4096] = bytes(range(256)) * 16
+    storage.write_bytes(bytes(data))
+    with BagReader(bag) as reader:
+        records = list(reader.records())
+        assert "read the rows of bag.db3 directly" in reader.warnings[0]
+        assert reader.stopped is not None and "malformed" in reader.stopped
+    assert 500 < len(records) < 4000
+    assert [r.log_time for r in records] == sorted(r.log_time for r in records)
 
 
 def test_truncated_sqlite_file_is_one_clear_error(tmp_path: Path) -> None:

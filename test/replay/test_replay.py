@@ -121,7 +121,8 @@ def test_stamp_problems_and_gaps_are_reported_and_survived(tmp_path: Path, param
     assert "joint_states 350 messages, 7 duplicated and 0 out-of-order stamps, 1 gaps > 0.1 s" in summary
     assert "imu          350 messages, 0 duplicated and 7 out-of-order stamps, 1 gaps > 0.1 s" in summary
     assert "odom stale" in summary
-    assert "out-of-order stamp" in summary
+    assert "; dropped: duplicated stamp 7\n" in summary  # joint_states, as the node counts them
+    assert "; dropped: out-of-order stamp 7\n" in summary  # imu
     assert len(read_csv(out / "forces.csv")) > 250
 
 
@@ -133,8 +134,20 @@ def test_truncated_mcap_replays_what_is_there(tmp_path: Path, params: Path) -> N
     out = tmp_path / "out"
     assert replay(bag, "--params", params, "--out", out) == 0
     summary = (out / "summary.txt").read_text()
-    assert "File end magic is invalid.; read bag.mcap from its start up to the first incomplete record" in summary
+    assert "File end magic is invalid.; read bag.mcap record by record from its start" in summary
+    assert "status: stopped early: " in summary and "the file ends inside the record at byte" in summary
     assert 500 < len(read_csv(out / "forces.csv")) < 2900
+    read_results(out / "results.mcap")
+
+
+def test_a_short_recording_cut_short_replays_what_is_there(tmp_path: Path, params: Path) -> None:
+    bag = drive_bag(tmp_path / "bag", 3.0)  # one MCAP chunk, the topics inside it
+    storage = bag / "bag.mcap"
+    data = storage.read_bytes()
+    storage.write_bytes(data[: int(len(data) * 0.6)])
+    out = tmp_path / "out"
+    assert replay(bag, "--params", params, "--out", out) == 0
+    assert 100 < len(read_csv(out / "forces.csv")) < 300
     read_results(out / "results.mcap")
 
 

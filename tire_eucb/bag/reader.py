@@ -24,7 +24,6 @@ drops them exactly as the live node does, and the replay summary reports them.
 
 from __future__ import annotations
 
-import struct
 from collections import Counter
 from collections.abc import Iterator, Mapping, Sequence
 from dataclasses import dataclass
@@ -33,10 +32,9 @@ from typing import Any, NamedTuple
 
 from rosbags.interfaces import Connection
 from rosbags.rosbag2 import Reader
-from rosbags.rosbag2.errors import ReaderError
-from rosbags.rosbag2.storage_mcap import McapReader
 
 from tire_eucb.bag.input_cdr import decode_input
+from tire_eucb.bag.mcap_salvage import SalvagedMcap
 from tire_eucb.bag.messages import (
     IMU,
     JOINT_STATE,
@@ -46,11 +44,10 @@ from tire_eucb.bag.messages import (
     WRENCH_STAMPED,
     header_seconds,
 )
+from tire_eucb.bag.sqlite_salvage import SalvagedSqlite
 from tire_eucb.errors import BagError, UsageError
 from tire_eucb.pipeline.inputs import ImuInput, JointStateInput, OdometryInput
 from tire_eucb.vehicle.wheels import WHEEL_NAMES
-
-"""Wheel suffixes of the per-wheel topics, in the pipeline's order."""
 
 INPUT_ROLES = ("joint_states", "odom", "imu")
 """The pipeline's inputs, by the node's topic names."""
@@ -74,6 +71,9 @@ EXPECTED_TYPES: dict[str, str] = {
 """Message type each role must have."""
 
 _STORAGE_SUFFIXES = (".mcap", ".db3")
+
+Storage = Reader | SalvagedMcap | SalvagedSqlite
+"""What the reader streams from: rosbags' reader, or a damaged file read directly."""
 
 
 @dataclass(frozen=True, slots=True)
@@ -195,33 +195,6 @@ def _convert(role: str, msg: Any) -> RecordValue:
     return TruthForce(stamp, WHEEL_NAMES.index(role.rsplit("_", 1)[1]), float(force.x), float(force.y), float(force.z))
 
 
-class _TruncatedMcap(McapReader):
-    """An MCAP file without summary and footer (a recording cut short), read from its start.
-
-    The file's records are scanned in order up to the first incomplete or
-    undecodable one; schemas and channels seen before it are kept.
-    """
-
-    def _open(self) -> None:
-        assert self.bio
-        if self.bio.read(8) != b"\x89MCAP0\r\n":
-            raise ReaderError("File magic is invalid.")
-        op_ = self.bio.read(1)
-        if op_ != b"\x01":
-            raise ReaderError("Unexpected record.")
-        (size,) = struct.unpack("<Q", self.bio.read(8))
-        self.bio.seek(size, 1)
-        self.data_start = self.bio.tell()
-        self.data_end = self.bio.seek(0, 2)
-        try:
-            self.meta_scan()
-        except Exception:  # any decoding failure marks the end of the readable part
-            return
-
-    def messages(self, connections: Any, start: int | None = None, stop: int | None = None) -> Any:
-        return self.messages_scan(connections, start, stop)
-
-
 class BagReader:
     """A bag opened for streaming its input and truth topics (module docstring).
 
@@ -282,12 +255,11 @@ class BagReader:
         return role in self.roles
 
     def _storage_metadata(self, key: str) -> int:
+        """A key of rosbags' metadata; 0 (unknown) for a damaged file read directly."""
         storage = self._storage
-        if isinstance(storage, Reader):
-            return int(getattr(storage, key))
-        return int(getattr(storage.metadata, key))
+        return int(getattr(storage, key)) if isinstance(storage, Reader) else 0
 
-    def _open(self) -> tuple[Reader | _TruncatedMcap, list[Connection]]:
+    def _open(self) -> tuple[Storage, list[Connection]]:
         path = self.path
         if not path.exists():
             raise BagError(f"{path}: no such bag folder or file")
@@ -305,26 +277,64 @@ class BagReader:
             reader = Reader(path)
             reader.open()
         except Exception as err:  # rosbags, apsw and yaml errors alike mean an unreadable bag
-            truncated = self._open_truncated_mcap(path)
-            if truncated is None:
-                raise BagError(f"{path}: cannot open bag: {err}") from None
-            self.warnings.append(
-                f"{path}: {err}; read {truncated.path.name} from its start up to the first incomplete record"
-            )
-            return truncated, list(truncated.connections)
+            return self._open_damaged(path, _one_line(err))
         return reader, list(reader.connections)
 
-    @staticmethod
-    def _open_truncated_mcap(path: Path) -> _TruncatedMcap | None:
-        files = sorted(path.glob("*.mcap")) if path.is_dir() else [path]
-        if len(files) != 1 or files[0].suffix != ".mcap":
-            return None
-        storage = _TruncatedMcap(files[0])
+    def _open_damaged(self, path: Path, error: str) -> tuple[Storage, list[Connection]]:
+        """The bag's one storage file, when rosbags cannot open the bag (module docstring).
+
+        Its metadata.yaml may be what is broken: the file is tried alone with rosbags first.
+        Then an MCAP file is walked record by record (:mod:`.mcap_salvage`) and a sqlite3
+        file read row by row (:mod:`.sqlite_salvage`).
+        """
+        files = sorted(p for p in path.iterdir() if p.suffix in _STORAGE_SUFFIXES) if path.is_dir() else [path]
+        if len(files) != 1:
+            raise BagError(f"{self.path}: cannot open bag: {error}")
+        file = files[0]
+        storage: Storage
         try:
-            storage.open()
-        except Exception:  # not even the header is readable: not an MCAP file
+            if file != path:
+                storage = Reader(file)
+                storage.open()
+                self.warnings.append(f"{self.path}: {error}; read {file.name} alone")
+            elif file.suffix == ".mcap":
+                storage = SalvagedMcap(file)
+                storage.open()
+                self.warnings.append(f"{self.path}: {error}; read {file.name} record by record from its start")
+            else:
+                storage = SalvagedSqlite(file)
+                self.warnings.append(f"{self.path}: {error}; read the rows of {file.name} directly")
+        except Exception:  # not even that: nothing of the bag is readable
+            if file != path:
+                return self._open_damaged(file, error)
+            raise BagError(f"{self.path}: cannot open bag: {error}") from None
+        return storage, list(storage.connections)
+
+    def _short(self, wanted: list[Connection], last_log: int) -> str | None:
+        """Why the stream ended before the file's end without an error, or None if it did not.
+
+        A file cut short ends inside a record (:class:`.mcap_salvage.SalvagedMcap`). An indexed
+        file whose chunk was overwritten in the middle reads without an error in rosbags (its
+        records no longer parse, and what follows in that chunk is skipped), but yields fewer
+        messages than its index counts.
+        """
+        kept = f"kept the {sum(self.counts.values())} messages before"
+        storage = self._storage
+        if isinstance(storage, SalvagedMcap):
+            if storage.stopped_at is None:
+                return None
+            return (
+                f"{self.path}: the file ends inside the record at byte {storage.stopped_at} "
+                f"(of {storage.data_end}), after log time {last_log * 1e-9:.3f} s; {kept}"
+            )
+        read = sum(self.counts.values()) + sum(self.undecodable.values())
+        indexed = sum(c.msgcount for c in wanted)
+        if read >= indexed:
             return None
-        return storage
+        return (
+            f"{self.path}: damaged after log time {last_log * 1e-9:.3f} s: {read} of the {indexed} messages "
+            f"the bag's index counts on the topics read could be read; {kept}"
+        )
 
     def _select_roles(self) -> dict[str, list[Connection]]:
         roles: dict[str, list[Connection]] = {}
@@ -364,7 +374,14 @@ class BagReader:
         except Exception as err:  # a corrupt storage ends the readable part
             self.stopped = (
                 f"{self.path}: unreadable after log time {last_log * 1e-9:.3f} s "
-                f"({type(err).__name__}: {err}); kept the {sum(self.counts.values())} messages before"
+                f"({type(err).__name__}: {_one_line(err)}); kept the {sum(self.counts.values())} messages before"
             )
+        else:
+            self.stopped = self._short(wanted, last_log)
         for topic, n in self.undecodable.items():
             self.warnings.append(f"{self.path}: {n} messages on {topic} did not deserialise: skipped")
+
+
+def _one_line(err: Exception) -> str:
+    """An error's message on one line (a YAML error spans several)."""
+    return " ".join(str(err).split())
