@@ -28,7 +28,7 @@ def _bad_joint_states(t: float) -> dict[str, object]:
         "non-finite wheel speed": nan,
         "non-finite wheel speed inf": inf,
         "wheel joints missing": missing,
-        "velocity has": short,
+        "velocity and name of different lengths": short,
         "implausible wheel speed": absurd,
         "implausible steer angle": negative_absurd,
     }
@@ -83,7 +83,12 @@ def test_bad_messages_are_dropped_counted_and_the_node_goes_on(start_node, probe
         for v in (m.wrench.force.x, m.wrench.force.y, m.wrench.force.z)
     )
     js = probe.wait_status("input joint_states", lambda s: s.values["dropped"] == "7", 5.0, "7 joint_states drops")
-    for kind in ("non-finite wheel speed", "wheel joints missing", "velocity has", "implausible wheel speed"):
+    for kind in (
+        "non-finite wheel speed",
+        "wheel joints missing",
+        "velocity and name of different lengths",
+        "implausible wheel speed",
+    ):
         assert any(key.startswith(f"dropped: {kind}") for key in js.values), (kind, js.values)
     assert any(key.startswith("dropped: out-of-order stamp") for key in js.values), js.values
     assert any(key.startswith("dropped: implausible steer angle") for key in js.values), js.values

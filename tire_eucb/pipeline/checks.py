@@ -44,14 +44,14 @@ def check_joint_states(msg: JointStateInput, config: PipelineConfig) -> str | No
     limits = config.limits
     if any(wheels):
         if len(msg.velocities) != len(names):
-            return f"velocity has {len(msg.velocities)} entries for {len(names)} names"
+            return f"velocity and name of different lengths: {len(msg.velocities)} entries for {len(names)} names"
         speeds = [msg.velocities[names.index(n)] for n in config.wheel_joints]
         reason = _bad_values("wheel speed", speeds, limits.max_wheel_speed)
         if reason:
             return reason
     if any(steers):
         if len(msg.positions) != len(names):
-            return f"position has {len(msg.positions)} entries for {len(names)} names"
+            return f"position and name of different lengths: {len(msg.positions)} entries for {len(names)} names"
         angles = [msg.positions[names.index(n)] for n in config.steer_joints]
         return _bad_values("steer angle", angles, limits.max_steer)
     return None

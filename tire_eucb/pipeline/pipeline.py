@@ -248,11 +248,13 @@ class Pipeline:
         )
 
     def _stamp_problem(self, topic: str, stamp: float) -> str | None:
-        """Why the stamp is unusable on ``topic``: not after the last accepted one (out of order)."""
+        """Why the stamp is unusable on ``topic``: the last accepted one again, or before it (out of order)."""
         last = self.monitors[topic].last_stamp
         if last is None or stamp > last:
             return None
-        return f"out-of-order stamp {stamp!r} not after {last!r}"
+        if stamp == last:
+            return f"duplicated stamp {stamp!r}"
+        return f"out-of-order stamp {stamp!r} before {last!r}"
 
     def _drop(self, topic: str, reason: str) -> StepResult:
         self.monitors[topic].drop(reason)
