@@ -38,3 +38,7 @@ class ParameterError(TireEucbError):
 
 class BagError(TireEucbError):
     """A rosbag2 bag is missing, unreadable, corrupt, or lacks the topics a command needs."""
+
+
+class OutputError(TireEucbError):
+    """An output file or folder cannot be written (a missing folder, a folder or file in the way, no permission)."""

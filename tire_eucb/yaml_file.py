@@ -8,7 +8,7 @@ finite numbers), before each checks its own ranges.
 from __future__ import annotations
 
 import re
-from collections.abc import Iterable
+from collections.abc import Hashable, Iterable
 from pathlib import Path
 from typing import Any
 
@@ -19,12 +19,31 @@ from tire_eucb.number_check import require_number
 
 
 class NumberFriendlyLoader(yaml.SafeLoader):
-    """YAML's safe loader that also reads ``1.0e5`` as a number.
+    """YAML's safe loader that also reads ``1.0e5`` as a number, and refuses a key given twice.
 
     YAML 1.1 (PyYAML) wants a sign in the exponent (``1.0e+5``) and would read the
     common ``1.0e5`` or ``9e4`` as text; YAML 1.2 and every other reader take it as a
     number, as an engineer writing the file means it.
+
+    A mapping key given twice is an error in YAML 1.2 (keys are unique), but PyYAML keeps
+    the last value silently: of a ``kx`` given twice in a tyre file, one is a mistake, and
+    which one the file meant cannot be known.
     """
+
+    def construct_mapping(self, node: yaml.MappingNode, deep: bool = False) -> dict[Any, Any]:
+        """The mapping of ``node``; a :class:`yaml.constructor.ConstructorError` on a repeated key."""
+        first_line: dict[Any, int] = {}
+        for key_node, _ in node.value:
+            key = self.construct_object(key_node, deep=deep)
+            line = key_node.start_mark.line + 1
+            if not isinstance(key, Hashable):
+                continue  # the base class refuses it, with its own message
+            if key in first_line:
+                raise yaml.constructor.ConstructorError(
+                    None, None, f"key {key!r} given twice (lines {first_line[key]} and {line})", key_node.start_mark
+                )
+            first_line[key] = line
+        return super().construct_mapping(node, deep=deep)
 
 
 NumberFriendlyLoader.add_implicit_resolver(

@@ -6,6 +6,8 @@ import subprocess
 import sys
 from pathlib import Path
 
+import pytest
+
 ROOT = Path(__file__).resolve().parents[2]
 
 
@@ -57,3 +59,23 @@ def test_curves_of_a_tir_file(tmp_path: Path) -> None:
     )  # fmt: skip
     assert result.returncode == 0, result.stderr
     assert len(list(out.glob("fig*.png"))) == 8
+
+
+@pytest.mark.parametrize(
+    ("args", "message"),
+    [
+        (["--fz", "inf"], "--fz must be a finite number > 0, got inf"),
+        (["--fz=-inf"], "--fz must be a finite number > 0, got -inf"),
+        (["--out", "a_file"], "a_file: cannot make the folder (a file of that name exists)"),
+        (["--out", "a_file/figs"], "a_file/figs: cannot make the folder (a part of the path is a file)"),
+    ],
+)
+def test_bad_arguments_one_line_exit_2(tmp_path: Path, args: list[str], message: str) -> None:
+    (tmp_path / "a_file").write_text("not a folder\n")
+    result = subprocess.run(
+        [sys.executable, "-m", "tire_eucb", "curves", "--out", "figs", *args],
+        capture_output=True, text=True, timeout=120, check=False, cwd=tmp_path,
+    )  # fmt: skip
+    assert result.returncode == 2
+    assert message in result.stderr and result.stderr.count("\n") == 1 and "Traceback" not in result.stderr
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["a_file"]

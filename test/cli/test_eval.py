@@ -4,8 +4,11 @@ from __future__ import annotations
 
 import csv
 import math
+import os
+import stat
 import subprocess
 import sys
+import threading
 from pathlib import Path
 
 import numpy as np
@@ -94,6 +97,8 @@ def test_combinator_with_a_tir_file_and_optional_columns(tmp_path: Path) -> None
         (["fz", "kappa", "alpha"], [[5000, "abc", 0.1]], "line 2, column 'kappa': 'abc' is not a finite number"),
         (["fz", "kappa", "alpha"], [[5000, 0.1, 0.0], [5000, 0.1, "nan"]], "line 3, column 'alpha'"),
         (["fz", "kappa", "alpha"], [], "no data rows"),
+        (["fz", "kappa", "alpha"], [[5000, 0.1, 0.0], [-4000, 0.1, 0.0]], "line 3, column 'fz': -4000 is negative"),
+        (["fz", "kappa", "alpha", "fz"], [[5000, 0.1, 0.0, 5000]], "line 1: column 'fz' named twice"),
     ],
 )
 def test_bad_input_one_line_exit_2_no_output(
@@ -124,3 +129,63 @@ def test_bad_model_or_tire_one_line_exit_2(tmp_path: Path, points: Path, model: 
     assert message in result.stderr
     assert result.stderr.count("\n") == 1 and "Traceback" not in result.stderr
     assert not out.exists()
+
+
+def test_a_byte_order_mark_is_not_part_of_the_first_column_name(tmp_path: Path) -> None:
+    inp, out = tmp_path / "in.csv", tmp_path / "out.csv"
+    inp.write_text("\ufefffz,kappa,alpha\n5000,0.01,0\n", encoding="utf-8")
+    result = run_cli("eval", "--model", "eucb", "--tire", PAPER, "--input", inp, "--output", out)
+    assert result.returncode == 0, result.stderr
+    assert list(read_csv(out)[0]) == ["fz", "kappa", "alpha", "fx", "fy"]
+
+
+@pytest.mark.parametrize(
+    ("output", "message"),
+    [
+        ("no_such_folder/out.csv", "no_such_folder/out.csv: cannot write (No such file or directory)"),
+        ("a_folder", "a_folder: is a folder, expected a file name"),
+    ],
+)
+def test_bad_output_path_one_line_exit_2_nothing_left(tmp_path: Path, points: Path, output: str, message: str) -> None:
+    (tmp_path / "a_folder").mkdir()
+    before = sorted(tmp_path.rglob("*"))
+    result = run_cli("eval", "--model", "eucb", "--tire", PAPER, "--input", points, "--output", tmp_path / output)
+    assert result.returncode == 2
+    assert message in result.stderr and result.stderr.count("\n") == 1 and "Traceback" not in result.stderr
+    assert sorted(tmp_path.rglob("*")) == before  # no temporary file left either
+
+
+def test_output_through_a_symlink_writes_its_target(tmp_path: Path, points: Path) -> None:
+    target, link = tmp_path / "target.csv", tmp_path / "link.csv"
+    target.write_text("old\n")
+    link.symlink_to(target.name)
+    result = run_cli("eval", "--model", "eucb", "--tire", PAPER, "--input", points, "--output", link)
+    assert result.returncode == 0, result.stderr
+    assert link.is_symlink() and link.readlink() == Path(target.name)
+    assert [r["note"] for r in read_csv(target)] == ["pure", "combined", "lifted"]
+
+
+def test_output_to_a_fifo_writes_into_it(tmp_path: Path, points: Path) -> None:
+    fifo = tmp_path / "fifo"
+    os.mkfifo(fifo)
+    received: list[str] = []
+    reader = threading.Thread(target=lambda: received.append(fifo.read_text()))
+    reader.start()
+    result = run_cli("eval", "--model", "eucb", "--tire", PAPER, "--input", points, "--output", fifo)
+    reader.join(timeout=60)
+    assert result.returncode == 0, result.stderr
+    assert stat.S_ISFIFO(fifo.stat().st_mode)
+    assert received and received[0].startswith("fz,kappa,alpha,note,fx,fy\n5000,")
+
+
+def test_output_file_mode_is_that_of_open(tmp_path: Path, points: Path) -> None:
+    mask = os.umask(0o027)
+    try:
+        new = tmp_path / "new.csv"
+        assert run_cli("eval", "--model", "eucb", "--tire", PAPER, "--input", points, "--output", new).returncode == 0
+    finally:
+        os.umask(mask)
+    assert stat.S_IMODE(new.stat().st_mode) == 0o640  # 0o666 less the umask, as open() gives
+    new.chmod(0o604)
+    assert run_cli("eval", "--model", "eucb", "--tire", PAPER, "--input", points, "--output", new).returncode == 0
+    assert stat.S_IMODE(new.stat().st_mode) == 0o604  # an existing file keeps its mode

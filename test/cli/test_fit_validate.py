@@ -89,6 +89,9 @@ def test_fit_mf_with_combined_and_validate(tmp_path: Path, data: dict[str, Path]
         (["fit", "--model", "eucb", "--data", "x.txt", "--output", "x.yaml"], "x.txt"),
         (["fit", "--model", "eucb", "--combined", "--data", "x.dat", "--output", "x.yaml"], "--model mf only"),
         (["validate", "--data", "x.dat", "--tire", "missing.yaml", "--report", "r"], "missing.yaml"),
+        (["fit", "--model", "eucb", "--data", "x.dat", "--output", "x.tir"], "writes a .yaml or .yml file"),
+        (["fit", "--model", "mf", "--data", "x.dat", "--output", "x.yaml"], "--model mf writes a .tir file"),
+        (["fit", "--model", "eucb", "--data", "x.dat", "--output", "x.yaml", "--fz-nominal", "inf"], "finite"),
     ],
 )
 def test_bad_input_one_line_exit_2(tmp_path: Path, args: list[str], message: str) -> None:
@@ -114,3 +117,59 @@ def test_validate_without_combined_points_is_one_clear_error(tmp_path: Path) -> 
         "validate", "--data", tmp_path / "pure.dat", "--tire", tmp_path / "t.yaml", "--report", tmp_path / "r"
     )
     assert result.returncode == 2 and "no combined-slip points" in result.stderr
+
+
+def scaled(source: Path, path: Path, fx: float, fy: float) -> Path:
+    """A copy of a measurement CSV with its forces scaled."""
+    with source.open(newline="") as handle:
+        rows = list(csv.DictReader(handle))
+    for row in rows:
+        row["fx"], row["fy"] = repr(float(row["fx"]) * fx), repr(float(row["fy"]) * fy)
+    with path.open("w", newline="") as handle:
+        writer = csv.DictWriter(handle, fieldnames=list(rows[0]))
+        writer.writeheader()
+        writer.writerows(rows)
+    return path
+
+
+def test_fit_to_impossible_forces_fails_naming_bounds_and_deviation(tmp_path: Path, data: dict[str, Path]) -> None:
+    huge = scaled(data["csv"], tmp_path / "huge.csv", 1e6, 1e6)
+    out, report = tmp_path / "tire.yaml", tmp_path / "report"
+    result = run_cli("fit", "--model", "eucb", "--data", huge, "--output", out, "--report", report)
+    assert result.returncode == 1, result.stderr
+    assert "warning: fx: failed: mu_x = 5 at its upper bound 5" in result.stdout
+    assert "warning: fy: failed: ky = 1e+08 at its upper bound 1e+08; mu_y = 5 at its upper bound 5" in result.stdout
+    assert "warning: fx: eps of eq (44) 100.0 % over all loads, above 50 %" in result.stdout
+    assert "fit failed: fx: eps" in (report / "fit_report.txt").read_text()
+    assert out.exists()  # as the README has it: a failed fit still writes tyre and report
+
+
+@pytest.mark.parametrize(
+    ("args", "message"),
+    [
+        (["fit", "--model", "eucb", "--output", "no_such/t.yaml"], "no_such/t.yaml: cannot write"),
+        (["fit", "--model", "eucb", "--output", "t.yaml", "--report", "a_file"], "a_file: cannot make the folder"),
+        (["validate", "--tire", "t0.yaml", "--report", "a_file"], "a_file: cannot make the folder"),
+    ],
+)
+def test_bad_output_paths_one_line_exit_2_no_tyre_left(
+    tmp_path: Path, data: dict[str, Path], args: list[str], message: str
+) -> None:
+    (tmp_path / "a_file").write_text("not a folder\n")
+    (tmp_path / "t0.yaml").write_text("kx: 1.0e5\nky: 1.0e5\nmu_x: 1.0\nmu_y: 1.0\nfz_nominal: 5000\n")
+    result = subprocess.run(
+        [sys.executable, "-m", "tire_eucb", args[0], "--data", str(data["csv"]), *args[1:]],
+        capture_output=True, text=True, timeout=300, check=False, cwd=tmp_path,
+    )  # fmt: skip
+    assert result.returncode == 2
+    assert message in result.stderr and result.stderr.count("\n") == 1 and "Traceback" not in result.stderr
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["a_file", "t0.yaml"]
+
+
+def test_validate_on_forces_measured_zero_is_one_clear_error(tmp_path: Path, data: dict[str, Path]) -> None:
+    zero = scaled(data["csv"], tmp_path / "zero.csv", 0.0, 1.0)
+    (tmp_path / "t.yaml").write_text("kx: 1.0e5\nky: 1.0e5\nmu_x: 1.0\nmu_y: 1.0\nfz_nominal: 5000\n")
+    result = run_cli("validate", "--data", zero, "--tire", tmp_path / "t.yaml", "--report", tmp_path / "r")
+    assert result.returncode == 2
+    assert f"{zero}: the measured fx of the combined-slip points are all zero: eq (44)'s deviation" in result.stderr
+    assert not (tmp_path / "r").exists()

@@ -6,7 +6,7 @@ import math
 
 import pytest
 
-from tire_eucb.identification.deviation import deviation_percent
+from tire_eucb.identification.deviation import deviation_percent, epsilon_cell
 
 
 def test_by_hand() -> None:
@@ -18,3 +18,8 @@ def test_by_hand() -> None:
 def test_undefined_cases() -> None:
     assert math.isnan(deviation_percent([], []))
     assert math.isnan(deviation_percent([1.0], [0.0]))
+
+
+def test_cell_is_empty_where_undefined() -> None:
+    assert epsilon_cell(12.345678) == "12.3457"
+    assert epsilon_cell(math.nan) == ""

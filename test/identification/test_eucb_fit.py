@@ -131,6 +131,15 @@ def test_default_nominal_load_is_a_data_level() -> None:
     assert fit.tire.fz_nominal == pytest.approx(4000.0, rel=0.02)
 
 
+def test_forces_beyond_any_tyre_fail_naming_the_parameters_at_their_bounds() -> None:
+    lon, lat = sweeps(TRUTH)
+    huge = fit_eucb(replace(lon, fx=lon.fx * 1e6), replace(lat, fy=lat.fy * 1e6))  # kN read as mN, say
+    assert not huge.converged
+    fx, fy = (c.message for c in huge.channels)
+    assert fx.startswith("failed: ") and "kx = " in fx and "at its upper bound 1e+08" in fx
+    assert "mu_x = 5 at its upper bound 5" in fx and "mu_y = 5 at its upper bound 5" in fy
+
+
 def test_too_few_points_is_one_clear_error() -> None:
     lon, lat = sweeps(TRUTH)
     with pytest.raises(InputDataError, match="3 pure-slip points for fx"):

@@ -217,6 +217,24 @@ def test_truncated_mat(tmp_path: Path) -> None:
     expect_error(path, "cannot read")
 
 
+def test_mat_shorter_than_its_header(tmp_path: Path) -> None:
+    path = tmp_path / "run.mat"
+    scipy.io.savemat(path, {name: np.array(ROWS)[:, [i]] for i, name in enumerate(NAMES)})
+    path.write_bytes(path.read_bytes()[:100])
+    expect_error(path, "100 bytes, shorter than the 128-byte header")
+
+
+def test_csv_column_named_twice(tmp_path: Path) -> None:
+    path = write_csv(tmp_path / "p.csv", "fz,kappa,alpha,fx,fy,fz\n3000,0,0,0,0,3000\n")
+    expect_error(path, "line 1", "column 'fz' named twice")
+
+
+def test_csv_with_a_byte_order_mark(tmp_path: Path) -> None:
+    path = tmp_path / "bom.csv"
+    path.write_text("\ufefffz,kappa,alpha,fx,fy\n3000,0.01,0,100,0\n", encoding="utf-8")
+    assert read_measurements(path).fz.tolist() == [3000.0]
+
+
 def test_mat_channels_of_different_length(tmp_path: Path) -> None:
     path = tmp_path / "run.mat"
     table = np.array(ROWS)

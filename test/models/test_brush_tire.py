@@ -5,14 +5,17 @@ from __future__ import annotations
 import math
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from tire_eucb.errors import TireFileError
-from tire_eucb.models.brush_tire import BrushTire, DynamicFriction, load_brush_tire
+from tire_eucb.models.brush_tire import FRICTION_MAX, STIFFNESS_MAX, BrushTire, DynamicFriction, load_brush_tire
 from tire_eucb.models.paper_tire import PAPER_SIM_TIRE
+from tire_eucb.models.registry import MODEL_NAMES, OperatingPoints, evaluate
 
 CONFIG = Path(__file__).resolve().parents[2] / "config" / "tires"
 CORE = "kx: 90000.0\nky: 40000.0\nmu_x: 1.0\nmu_y: 0.7\nfz_nominal: 5000.0\n"
+DYNAMIC = "mu_sx: 1.2\nmu_sy: 1.1\nh_x: 1\nh_y: 1\nv_mx: 3\nv_my: 3\n"
 
 
 def write(tmp_path: Path, text: str) -> Path:
@@ -35,8 +38,14 @@ def test_paper_sim_file_is_the_paper_tyre_with_exactly_the_core_keys() -> None:
 @pytest.mark.parametrize(
     ("text", "match"),
     [
-        (CORE.replace("kx: 90000.0", "kx: -1.0"), r"tire.yaml: key 'kx' must be > 0"),
-        (CORE.replace("mu_y: 0.7", "mu_y: 0"), r"key 'mu_y' must be > 0"),
+        (CORE.replace("kx: 90000.0", "kx: -1.0"), r"tire.yaml: key 'kx' must be in \(0, 1e\+08\]"),
+        (CORE.replace("kx: 90000.0", "kx: 1.0e300"), r"key 'kx' must be in \(0, 1e\+08\], got 1e\+300"),
+        (CORE.replace("mu_y: 0.7", "mu_y: 0"), r"key 'mu_y' must be in \(0, 10\]"),
+        (CORE.replace("mu_x: 1.0", "mu_x: 1e308"), r"key 'mu_x' must be in \(0, 10\], got 1e\+308"),
+        (CORE + DYNAMIC.replace("mu_sy: 1.1", "mu_sy: 12"), r"key 'mu_sy' must be in \(0, 10\], got 12"),
+        (CORE + DYNAMIC.replace("v_my: 3", "v_my: 0"), r"key 'v_my' must be > 0"),
+        (CORE + DYNAMIC.replace("h_x: 1", "h_x: -1"), r"key 'h_x' must be >= 0"),
+        (CORE + "kx: 1.0\n", r"line 6: not valid YAML \(key 'kx' given twice \(lines 1 and 6\)\)"),
         (CORE.replace("fz_nominal: 5000.0", "fz_nominal: lots"), r"key 'fz_nominal' must be a finite number"),
         (CORE.replace("ky: 40000.0", "ky: .nan"), r"key 'ky' must be a finite number"),
         (CORE.replace("ky: 40000.0", "ky: true"), r"key 'ky' must be a finite number"),
@@ -156,3 +165,22 @@ def test_longitudinal_asymmetry_sets_each_direction_friction() -> None:
     assert float(eucb(tire, 1e-6, 0.0, 5000.0)[0]) == pytest.approx(float(eucb(symmetric, 1e-6, 0.0, 5000.0)[0]))
     with pytest.raises(TireFileError, match="'mu_x_asymmetry' must be in"):
         BrushTire(90e3, 40e3, 1.0, 0.7, 5000.0, mu_x_asymmetry=0.6)
+
+
+def test_forces_stay_finite_for_a_tyre_at_every_bound() -> None:
+    # the largest stiffness and friction accepted, the steepest load laws and largest offsets,
+    # at slips out to what the kinematics give (a locked wheel: S_x ~ 1e3, alpha near 90 deg)
+    # and loads up to ten times the nominal one
+    tire = BrushTire(
+        STIFFNESS_MAX, STIFFNESS_MAX, FRICTION_MAX, FRICTION_MAX, 5000.0,
+        dynamic=DynamicFriction(FRICTION_MAX, FRICTION_MAX, 10.0, 10.0, 0.1, 0.1),
+        kx_load_exponent=1.5, ky_load_exponent=1.5, mu_x_load_sensitivity=-2.0, mu_y_load_sensitivity=-2.0,
+        alpha_offset=0.1, fy_offset=0.2, mu_x_asymmetry=0.5,
+    )  # fmt: skip
+    slip_ratios = [-1.0, -0.999, -0.1, 0.0, 1e-9, 0.5, 1e6]
+    slip_angles = [-math.pi / 2, -1.5, 0.0, 0.01, 1.5, math.pi / 2]
+    kappa, alpha, fz = np.meshgrid(slip_ratios, slip_angles, [0.0, 1.0, 5e3, 5e4])
+    points = OperatingPoints(kappa.ravel(), alpha.ravel(), fz.ravel(), np.zeros(kappa.size), np.full(kappa.size, 30.0))
+    for model in (m for m in MODEL_NAMES if m != "mf"):
+        fx, fy = evaluate(model, tire, points)
+        assert np.isfinite(fx).all() and np.isfinite(fy).all(), model

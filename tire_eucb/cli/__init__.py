@@ -2,7 +2,9 @@
 
 Every subcommand module offers ``add_parser(subparsers)`` and ``run(args) -> int``.
 Errors of this package (:class:`~tire_eucb.errors.TireEucbError`) and bad
-arguments become one line on standard error and exit code 2.
+arguments become one line on standard error and exit code 2, and so does an
+operating-system error that no reader or writer turned into one (a figure that
+cannot be saved into a folder without write permission, say).
 """
 
 from __future__ import annotations
@@ -72,8 +74,11 @@ def main(argv: Sequence[str] | None = None) -> int:
     try:
         return int(args.run(args))
     except TireEucbError as err:
-        print(f"tire-eucb {args.command}: error: {err}", file=sys.stderr)
-        return EXIT_USAGE
+        message = str(err)
+    except OSError as err:
+        message = f"{err.filename}: {err.strerror}" if err.filename is not None else str(err)
+    print(f"tire-eucb {args.command}: error: {message}", file=sys.stderr)
+    return EXIT_USAGE
 
 
 def console_main() -> NoReturn:

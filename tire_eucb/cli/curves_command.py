@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import math
 from pathlib import Path
 
 from tire_eucb.errors import UsageError
@@ -27,8 +28,8 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:  # type: ignore[
 def run(args: argparse.Namespace) -> int:
     """Draw the figures and print where they are."""
     tire: Tire = PAPER_SIM_TIRE if args.tire is None else load_tire(args.tire)
-    if args.fz is not None and not args.fz > 0:
-        raise UsageError(f"--fz must be > 0, got {args.fz}")
+    if args.fz is not None and not (math.isfinite(args.fz) and args.fz > 0):
+        raise UsageError(f"--fz must be a finite number > 0, got {args.fz}")
     from tire_eucb.figures.brush_comparison import draw_brush_comparison
 
     paths = draw_brush_comparison(tire, Path(args.out), fz=args.fz)

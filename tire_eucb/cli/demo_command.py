@@ -48,8 +48,10 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:  # type: ignore[
 
 def run(args: argparse.Namespace) -> int:
     """Simulate, replay, print; exit 0."""
-    if args.duration is not None and not args.duration > 0:
-        raise UsageError(f"--duration must be > 0, got {args.duration}")
+    if args.duration is not None and not (math.isfinite(args.duration) and args.duration > 0):
+        raise UsageError(f"--duration must be a finite number > 0, got {args.duration}")
+    if args.seed < 0:
+        raise UsageError(f"--seed must be >= 0, got {args.seed}")
     scenario = SCENARIOS[SCENARIO]
     bag, replay = args.out / "bag", args.out / "replay"
     for folder in (bag, replay):

@@ -26,7 +26,9 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:  # type: ignore[
 
 def run(args: argparse.Namespace) -> int:
     """Evaluate and write the output file; raises TireEucbError on bad input."""
-    table = read_numeric_csv(args.input, required=("fz", "kappa", "alpha"), optional=("gamma", "vx"))
+    table = read_numeric_csv(
+        args.input, required=("fz", "kappa", "alpha"), optional=("gamma", "vx"), nonnegative=("fz",)
+    )
     tire = load_tire(args.tire)
     c = table.columns
     points = OperatingPoints(

@@ -3,22 +3,29 @@
 from __future__ import annotations
 
 import argparse
+import math
+from collections.abc import Callable
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
 from tire_eucb.errors import UsageError
-from tire_eucb.identification.fit_report import ChannelReport, write_fit_report
+from tire_eucb.identification.fit_report import ChannelReport, deviation_failures, write_fit_report
 from tire_eucb.identification.loaders import read_many
 from tire_eucb.identification.measurements import Measurements
 from tire_eucb.identification.selection import combined, pure_lateral, pure_longitudinal, select_steady
 from tire_eucb.models.brush_tire import V_NOMINAL_DEFAULT, BrushTire, write_brush_tire
 from tire_eucb.models.eucb import eucb, eucb_dynamic
 from tire_eucb.models.magic_formula import MagicFormulaTire, mf_pure_fx, mf_pure_fy, read_tir, write_tir
+from tire_eucb.output_file import make_folder
 from tire_eucb.progress import ProgressBar
 
 EXIT_NOT_CONVERGED = 1
-"""Exit code when the fit ran but did not converge (output and report are still written)."""
+"""Exit code when the fit ran but did not converge or failed (output and report are still written)."""
+
+_OUTPUT_SUFFIXES = {"eucb": (".yaml", ".yml"), "eucb-dynamic": (".yaml", ".yml"), "mf": (".tir",)}
+"""The file kinds each model's result is written as."""
 
 
 def add_parser(subparsers: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
@@ -63,12 +70,66 @@ def _pressure(m: Measurements) -> np.ndarray:
     return np.nan_to_num(m.pressure, nan=0.0)  # 0: the file's INFLPRES
 
 
-def run(args: argparse.Namespace) -> int:
-    """Load, select, fit, write the tyre and the report; exit 1 if the fit did not converge."""
+@dataclass(frozen=True)
+class _Fitted:
+    """What a fit gives the command: how to write the tyre, the report's channels and lines."""
+
+    write: Callable[[Path], object]
+    channels: list[ChannelReport]
+    summary: list[str]
+    converged: bool
+    messages: list[str]
+
+
+def _check_arguments(args: argparse.Namespace) -> None:
     if args.model != "mf" and (args.combined or args.template):
         raise UsageError("--combined and --template apply to --model mf only")
-    if args.fz_nominal is not None and not args.fz_nominal > 0:
-        raise UsageError(f"--fz-nominal must be > 0, got {args.fz_nominal}")
+    if args.fz_nominal is not None and not (math.isfinite(args.fz_nominal) and args.fz_nominal > 0):
+        raise UsageError(f"--fz-nominal must be a finite number > 0, got {args.fz_nominal}")
+    suffixes = _OUTPUT_SUFFIXES[args.model]
+    if args.output.suffix.lower() not in suffixes:
+        raise UsageError(f"--output {args.output}: --model {args.model} writes a {' or '.join(suffixes)} file")
+
+
+def _fit_mf(
+    args: argparse.Namespace, lon: Measurements, lat: Measurements, steady: Measurements,
+    template: MagicFormulaTire | None, bar: ProgressBar,
+) -> _Fitted:  # fmt: skip
+    from tire_eucb.identification.magic_formula_fit import fit_magic_formula
+
+    result = fit_magic_formula(
+        lon, lat, combined(steady) if args.combined else None, template=template,
+        fnomin=args.fz_nominal, progress=bar.update,
+    )  # fmt: skip
+    summary = [f"Magic Formula fit of {', '.join(map(str, args.data))}", f"fitted: {', '.join(result.fitted)}"]
+    return _Fitted(
+        lambda path: write_tir(result.tire, path), _mf_channels(result.tire, lon, lat), summary,
+        result.converged, [result.message],
+    )  # fmt: skip
+
+
+def _fit_eucb(args: argparse.Namespace, lon: Measurements, lat: Measurements, bar: ProgressBar) -> _Fitted:
+    from tire_eucb.identification.eucb_fit import fit_eucb
+
+    fit = fit_eucb(
+        lon, lat, dynamic=args.model == "eucb-dynamic", offsets=args.offsets,
+        fz_nominal=args.fz_nominal, progress=bar.update,
+    )  # fmt: skip
+    title = f"{args.model} fit of {', '.join(map(str, args.data))}"
+    summary = [title]
+    for c in fit.channels:
+        summary += [f"{c.channel}: {c.n_points} points, {c.message}"]
+        summary += [f"  {k}: fitted {v:.6g}, start {c.start.get(k, np.nan):.6g}" for k, v in c.values.items()]
+        summary += [f"  standard error of {k}: {s:.3g}" for k, s in c.std.items()]
+    return _Fitted(
+        lambda path: write_brush_tire(fit.tire, path, header=title), _eucb_channels(fit.tire, lon, lat), summary,
+        fit.converged, [f"{c.channel}: {c.message}" for c in fit.channels],
+    )  # fmt: skip
+
+
+def run(args: argparse.Namespace) -> int:
+    """Load, select, fit, write the tyre and the report; exit 1 if the fit did not converge or failed."""
+    _check_arguments(args)
     template = None if args.template is None else read_tir(args.template)
     speed = template.longvl if template is not None else V_NOMINAL_DEFAULT
     steady, selection = select_steady(read_many(args.data))
@@ -80,42 +141,23 @@ def run(args: argparse.Namespace) -> int:
     bar = ProgressBar(f"fit {args.model}")
     try:
         if args.model == "mf":
-            from tire_eucb.identification.magic_formula_fit import fit_magic_formula
-
-            result = fit_magic_formula(
-                lon, lat, combined(steady) if args.combined else None, template=template,
-                fnomin=args.fz_nominal, progress=bar.update,
-            )  # fmt: skip
-            converged, messages = result.converged, [result.message]
-            write_tir(result.tire, args.output)
-            channels = _mf_channels(result.tire, lon, lat)
-            summary = [f"Magic Formula fit of {', '.join(map(str, args.data))}", f"fitted: {', '.join(result.fitted)}"]
+            fitted = _fit_mf(args, lon, lat, steady, template, bar)
         else:
-            from tire_eucb.identification.eucb_fit import fit_eucb
-
-            fit = fit_eucb(
-                lon, lat, dynamic=args.model == "eucb-dynamic", offsets=args.offsets,
-                fz_nominal=args.fz_nominal, progress=bar.update,
-            )  # fmt: skip
-            converged = fit.converged
-            messages = [f"{c.channel}: {c.message}" for c in fit.channels]
-            write_brush_tire(fit.tire, args.output, header=f"{args.model} fit of {', '.join(map(str, args.data))}")
-            channels = _eucb_channels(fit.tire, lon, lat)
-            summary = [f"{args.model} fit of {', '.join(map(str, args.data))}"]
-            for c in fit.channels:
-                summary += [f"{c.channel}: {c.n_points} points, {c.message}"]
-                summary += [f"  {k}: fitted {v:.6g}, start {c.start.get(k, np.nan):.6g}" for k, v in c.values.items()]
-                summary += [f"  standard error of {k}: {s:.3g}" for k, s in c.std.items()]
+            fitted = _fit_eucb(args, lon, lat, bar)
     finally:
         bar.close()
+    failures = deviation_failures(fitted.channels)
+    if args.report is not None:
+        make_folder(args.report)  # before the tyre: a report folder that cannot be made leaves no tyre file
+    fitted.write(args.output)
     print(f"wrote {args.output}")
     if args.report is not None:
-        lines = write_fit_report(args.report, [*summary, *selection.lines()], channels, (15, 16))
-        for line in lines:
+        summary = [*fitted.summary, *(f"fit failed: {f}" for f in failures), *selection.lines()]
+        for line in write_fit_report(args.report, summary, fitted.channels, (15, 16)):
             print(line)
         print(f"report in {args.report.resolve()}")
-    if not converged:
-        for message in messages:
+    if not fitted.converged or failures:
+        for message in [*fitted.messages, *failures]:
             print(f"warning: {message}")
         return EXIT_NOT_CONVERGED
     return 0

@@ -40,7 +40,7 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:  # type: ignore[
     )
     parser.add_argument("--scenario", required=True, choices=sorted(SCENARIOS), help="the scenario")
     parser.add_argument("--out", required=True, help="bag folder to write (replaced if written by this command)")
-    parser.add_argument("--seed", type=int, default=0, help="seed of the sensor noise (default 0)")
+    parser.add_argument("--seed", type=int, default=0, help="seed of the sensor noise, >= 0 (default 0)")
     parser.add_argument("--tire", default=None, help=f"true tyre, a .tir file (default {DEFAULT_TIRE})")
     parser.add_argument("--duration", type=float, default=None, help="simulated time [s] (default the scenario's)")
     parser.set_defaults(run=run)
@@ -52,6 +52,10 @@ def run(args: argparse.Namespace) -> int:
     _check_out(out)
     if args.duration is not None and not 0.0 < args.duration <= 3600.0:
         raise UsageError(f"--duration must be in (0, 3600] s, got {args.duration!r}")
+    if args.seed < 0:
+        raise UsageError(f"--seed must be >= 0, got {args.seed}")
+    if args.tire is not None and Path(args.tire).suffix.lower() != ".tir":
+        raise UsageError(f"--tire {args.tire}: the simulated tyre is a Magic Formula .tir file")
     scenario = SCENARIOS[args.scenario]
     result = simulate(scenario, args.seed, args.tire, duration=args.duration)
     staging = out.with_name(f".{out.name}.partial")

@@ -11,12 +11,14 @@ from numpy.typing import NDArray
 
 from tire_eucb.csv_table import write_csv_atomically
 from tire_eucb.errors import InputDataError
+from tire_eucb.identification.deviation import epsilon_cell
 from tire_eucb.identification.loaders import read_many
 from tire_eucb.identification.selection import combined, select_steady
 from tire_eucb.identification.validation import Validation, deviation_table, mf_labels, model_names, validate
 from tire_eucb.models.brush_tire import load_brush_tire
 from tire_eucb.models.magic_formula import read_tir
 from tire_eucb.models.registry import OperatingPoints, evaluate
+from tire_eucb.output_file import make_folder, write_atomically
 
 if TYPE_CHECKING:
     from tire_eucb.figures.identification import CombinedCurve
@@ -43,7 +45,7 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:  # type: ignore[
 def _write_deviation_csv(validation: Validation, path: Path) -> None:
     rows = [
         [r.model, r.channel, "" if r.fz is None else f"{r.fz:.1f}",
-         "" if r.alpha is None else f"{r.alpha:.6f}", f"{r.epsilon_percent:.4f}"]
+         "" if r.alpha is None else f"{r.alpha:.6f}", epsilon_cell(r.epsilon_percent)]
         for r in validation.rows
     ]  # fmt: skip
     write_csv_atomically(path, ["model", "channel", "fz", "alpha", "epsilon_percent"], rows)
@@ -94,10 +96,10 @@ def run(args: argparse.Namespace) -> int:
         files = ", ".join(map(str, args.data))
         raise InputDataError(f"no combined-slip points (kappa and alpha both non-zero) in {files}")
     validation = validate(points, tire, mf_tires)
-    args.report.mkdir(parents=True, exist_ok=True)
+    make_folder(args.report)
     _write_deviation_csv(validation, args.report / "deviation.csv")
     table = deviation_table(validation)
-    (args.report / "deviation_table.txt").write_text("\n".join(table) + "\n")
+    write_atomically(args.report / "deviation_table.txt", lambda handle: handle.write("\n".join(table) + "\n"))
     for line in table:
         print(line)
     figures = _draw(validation, model_names(tire, mf_tires), args.report)

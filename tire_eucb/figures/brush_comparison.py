@@ -17,6 +17,7 @@ from numpy.typing import NDArray
 
 from tire_eucb.models.brush_tire import BrushTire
 from tire_eucb.models.registry import OperatingPoints, Tire, evaluate
+from tire_eucb.output_file import make_folder
 
 SLIP_ANGLES_DEG = (1.0, 2.0, 4.0, 6.0, 8.0, 10.0)
 """The six slip angles of the figures [deg]."""
@@ -70,7 +71,7 @@ def draw_brush_comparison(tire: Tire, out_dir: Path, fz: float | None = None, ka
     list of Path
         The files written, in figure order.
     """
-    out_dir.mkdir(parents=True, exist_ok=True)
+    make_folder(out_dir)
     nominal = tire.fz_nominal if isinstance(tire, BrushTire) else tire.fnomin
     load = nominal if fz is None else fz
     kappa = np.linspace(-kappa_max, kappa_max, 801)

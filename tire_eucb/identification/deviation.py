@@ -29,3 +29,8 @@ def deviation_percent(predicted: ArrayLike, measured: ArrayLike) -> float:
     if pred.size == 0 or scale == 0.0:
         return math.nan
     return math.sqrt(float(np.sum((pred - meas) ** 2)) / scale) * 100.0  # eq (44)
+
+
+def epsilon_cell(eps: float) -> str:
+    """A deviation [%] as a CSV cell: four decimals, empty where eq (44) is undefined (NaN)."""
+    return "" if math.isnan(eps) else f"{eps:.4f}"

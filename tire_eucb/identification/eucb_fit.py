@@ -28,7 +28,7 @@ from tire_eucb.errors import InputDataError
 from tire_eucb.identification.measurements import Measurements
 from tire_eucb.identification.selection import bin_levels
 from tire_eucb.kinematics import theoretical_from_practical
-from tire_eucb.models.brush_tire import BrushTire, DynamicFriction
+from tire_eucb.models.brush_tire import STIFFNESS_MAX, BrushTire, DynamicFriction
 from tire_eucb.models.eucb import eucb, eucb_dynamic
 
 FloatArray = NDArray[np.float64]
@@ -61,8 +61,16 @@ class Parameter:
     upper: float
 
 
-_STIFFNESS_BOUNDS = (1e2, 1e8)
+_STIFFNESS_BOUNDS = (1e2, STIFFNESS_MAX)
 _FRICTION_BOUNDS = (0.05, 5.0)
+
+MUST_BE_INSIDE = ("kx", "ky", "mu_x", "mu_y", "mu_sx", "mu_sy")
+"""Parameters whose bounds lie outside every real tyre: a fit that ends at one of them has not
+described the data (forces in the wrong unit, say), and is reported as failed. The other bounds
+are physical limits a real tyre may reach (load exponent 0: a load-independent stiffness)."""
+
+BOUND_TOLERANCE = 1e-3
+"""Relative distance from a bound within which a fitted value counts as at the bound [-]."""
 
 
 def channel_parameters(axis: str, dynamic: bool, offsets: bool) -> list[Parameter]:
@@ -257,10 +265,24 @@ def _fit_channel(
     dof = max(len(points) - len(parameters), 1)
     variance = float(np.sum(result.fun**2)) / dof * np.diag(np.linalg.pinv(result.jac.T @ result.jac))
     std = {p.key: float(np.sqrt(max(v, 0.0))) for p, v in zip(parameters, variance, strict=True)}
-    converged = bool(result.success) and result.status > 0
-    message = result.message if converged else f"did not converge: {result.message}"
+    at_bounds = _at_bounds(parameters, result.x)
+    converged = bool(result.success) and result.status > 0 and not at_bounds
+    if at_bounds:
+        message = f"failed: {'; '.join(at_bounds)} (the data are outside what EUCB describes: check units and axes)"
+    else:
+        message = result.message if converged else f"did not converge: {result.message}"
     fit = ChannelFit(channel, values, std, start, converged, message, float(result.cost), len(points))
     return _tire_with(base, values), fit
+
+
+def _at_bounds(parameters: Sequence[Parameter], x: FloatArray) -> list[str]:
+    """Which of the :data:`MUST_BE_INSIDE` parameters ended at a bound, in words."""
+    found = []
+    for p, value in zip(parameters, x, strict=True):
+        for side, bound in (("lower", p.lower), ("upper", p.upper)):
+            if p.key in MUST_BE_INSIDE and math.isclose(value, bound, rel_tol=BOUND_TOLERANCE):
+                found.append(f"{p.key} = {value:.6g} at its {side} bound {bound:g}")
+    return found
 
 
 def fit_eucb(

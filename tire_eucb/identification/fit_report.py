@@ -10,9 +10,10 @@ import numpy as np
 from numpy.typing import NDArray
 
 from tire_eucb.csv_table import write_csv_atomically
-from tire_eucb.identification.deviation import deviation_percent
+from tire_eucb.identification.deviation import deviation_percent, epsilon_cell
 from tire_eucb.identification.measurements import Measurements
 from tire_eucb.identification.selection import bin_levels
+from tire_eucb.output_file import make_folder, write_atomically
 
 FloatArray = NDArray[np.float64]
 ChannelModel = Callable[[Measurements], FloatArray]
@@ -20,6 +21,11 @@ ChannelModel = Callable[[Measurements], FloatArray]
 
 LOAD_LEVEL_TOLERANCE = 0.1
 """Relative gap in F_z that separates two load levels [-]."""
+
+MAX_DEVIATION_PERCENT = 50.0
+"""Largest eq (44) deviation of a channel over all its points for a fit to count as one [%]. The
+fits of the shipped and synthetic data reach 2-10 %; at 100 % the model predicts next to
+nothing of the measured force (forces in the wrong unit, say)."""
 
 
 @dataclass(frozen=True)
@@ -52,6 +58,19 @@ def deviations(channels: Sequence[ChannelReport]) -> list[tuple[str, float | Non
     return rows
 
 
+def deviation_failures(channels: Sequence[ChannelReport]) -> list[str]:
+    """The channels whose eq (44) over all their points exceeds :data:`MAX_DEVIATION_PERCENT`, in words.
+
+    An undefined deviation (every measured force zero) counts as a failure too.
+    """
+    return [
+        f"{channel}: eps of eq (44) {eps:.1f} % over all loads, above {MAX_DEVIATION_PERCENT:g} %: "
+        "the fitted curve does not follow the data"
+        for channel, fz, eps, _ in deviations(channels)
+        if fz is None and not eps <= MAX_DEVIATION_PERCENT
+    ]
+
+
 def write_fit_report(
     directory: Path, summary: Sequence[str], channels: Sequence[ChannelReport], figure_numbers: tuple[int, int]
 ) -> list[str]:
@@ -75,18 +94,19 @@ def write_fit_report(
     """
     from tire_eucb.figures.identification import draw_pure_fit  # matplotlib only when drawing
 
-    directory.mkdir(parents=True, exist_ok=True)
+    make_folder(directory)
     rows = deviations(channels)
     write_csv_atomically(
         directory / "fit_deviation.csv",
         ["channel", "fz", "epsilon_percent", "n_points"],
-        [[c, "" if fz is None else f"{fz:.1f}", f"{eps:.4f}", str(n)] for c, fz, eps, n in rows],
+        [[c, "" if fz is None else f"{fz:.1f}", epsilon_cell(eps), str(n)] for c, fz, eps, n in rows],
     )
     lines = [
         f"eps {c} {'all loads' if fz is None else f'F_z = {fz:7.0f} N'}: {eps:6.2f} %  ({n} points)"
         for c, fz, eps, n in rows
     ]
-    (directory / "fit_report.txt").write_text("\n".join([*summary, "", "Deviation, eq (44):", *lines]) + "\n")
+    report = "\n".join([*summary, "", "Deviation, eq (44):", *lines]) + "\n"
+    write_atomically(directory / "fit_report.txt", lambda handle: handle.write(report))
     for ch, number in zip(channels, figure_numbers, strict=False):
         if len(ch.points) == 0:
             continue

@@ -40,8 +40,9 @@ RE, MX, MZ and SR may be present and are ignored.
 
 Bad files raise :class:`~tire_eucb.errors.InputDataError` with a one-line message naming
 the file and the line or channel: an unsupported suffix, an unreadable, empty or truncated
-file, a missing channel or column, a channel in unexpected units, a cell that is not a
-number, or loads with the wrong sign (an SAE file written as CSV, or a TTC file already
+file (a ``.mat`` shorter than its header included), a missing channel or column, a CSV
+column named twice, a channel in unexpected units, a cell that is not a number, or loads
+with the wrong sign (an SAE file written as CSV, or a TTC file already
 converted). Empty and ``NaN``/``inf`` cells are kept as non-finite values: they are not an
 error here, and :func:`~tire_eucb.identification.selection.select_steady` drops those
 points and reports them.
@@ -49,7 +50,6 @@ points and reports them.
 
 from __future__ import annotations
 
-import csv
 import math
 from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass
@@ -58,6 +58,7 @@ from pathlib import Path
 import numpy as np
 import scipy.io
 
+from tire_eucb.csv_table import read_csv_lines
 from tire_eucb.errors import InputDataError
 from tire_eucb.identification.measurements import FloatArray, Measurements
 
@@ -67,6 +68,9 @@ CSV_OPTIONAL: tuple[str, ...] = ("gamma", "vx", "pressure")
 """Columns a measurement CSV may have."""
 CSV_COLUMNS: tuple[str, ...] = ("fz", "kappa", "alpha", "gamma", "vx", "pressure", "fx", "fy")
 """Column order of the CSV files this package writes."""
+
+MAT_HEADER_BYTES = 128
+"""Size of the header of a MATLAB v5/v7 file, before its first variable."""
 
 _DIMENSIONLESS = ("", "none", "-", "1", "unitless")
 
@@ -157,19 +161,9 @@ def read_many(paths: Iterable[str | Path]) -> Measurements:
 
 
 def _read_csv(path: Path) -> Measurements:
-    try:
-        with path.open(newline="", encoding="utf-8") as handle:
-            lines = list(csv.reader(handle))
-    except (OSError, UnicodeDecodeError, csv.Error) as err:
-        raise InputDataError(f"{path}: cannot read CSV ({err})") from err
-    if not lines:
-        raise InputDataError(f"{path}: empty file, expected a header with {','.join(CSV_REQUIRED)}")
-    header = [name.strip() for name in lines[0]]
-    missing = [name for name in CSV_REQUIRED if name not in header]
-    if missing:
-        raise InputDataError(f"{path}: missing column {missing[0]!r} (header: {','.join(header)})")
+    header, lines = read_csv_lines(path, CSV_REQUIRED)
     wanted = [name for name in (*CSV_REQUIRED, *CSV_OPTIONAL) if name in header]
-    columns = _parse_columns(path, header, _numbered_rows(lines[1:], first_line=2), wanted, "column")
+    columns = _parse_columns(path, header, _numbered_rows(lines, first_line=2), wanted, "column")
     n = len(columns["fz"])
     columns.setdefault("gamma", np.zeros(n))
     columns.setdefault("vx", np.full(n, np.nan))
@@ -200,6 +194,11 @@ def _read_ttc_dat(path: Path) -> Measurements:
 
 def _read_ttc_mat(path: Path) -> Measurements:
     try:
+        if path.stat().st_size < MAT_HEADER_BYTES:  # scipy fails on a shorter file with an IndexError
+            raise InputDataError(
+                f"{path}: cannot read TTC .mat file: {path.stat().st_size} bytes, shorter than the "
+                f"{MAT_HEADER_BYTES}-byte header of a MATLAB v5/v7 file (truncated, or not a MATLAB file)"
+            )
         content = scipy.io.loadmat(path, simplify_cells=True)
     except NotImplementedError as err:
         raise InputDataError(f"{path}: MATLAB v7.3 (HDF5) files are not supported, save it as v7 ({err})") from err

@@ -15,6 +15,7 @@ from pathlib import Path
 import numpy as np
 from numpy.typing import NDArray
 
+from tire_eucb.errors import InputDataError
 from tire_eucb.identification.deviation import deviation_percent
 from tire_eucb.identification.measurements import Measurements
 from tire_eucb.identification.selection import bin_levels
@@ -99,7 +100,22 @@ def validate(
     Returns
     -------
     Validation
+        A group (load and slip-angle level) whose measured forces of a channel are all
+        zero has eq (44) undefined there: its ``epsilon_percent`` is NaN.
+
+    Raises
+    ------
+    InputDataError
+        If the measured forces of a channel are zero at every point: eq (44) divides
+        by their magnitude, so no deviation of that channel is defined.
     """
+    for channel, measured in (("fx", points.fx), ("fy", points.fy)):
+        if not np.any(measured != 0.0):
+            files = ", ".join(dict.fromkeys(points.source)) or "measurements"
+            raise InputDataError(
+                f"{files}: the measured {channel} of the combined-slip points are all zero: "
+                "eq (44)'s deviation is undefined"
+            )
     op = OperatingPoints(points.kappa, points.alpha, points.fz, points.gamma, points.vx)
     predictions = {name: evaluate(model, t, op) for name, model, t in model_names(tire, mf_tires)}  # type: ignore[arg-type]
     load_index, load_levels = bin_levels(points.fz, LOAD_LEVEL_TOLERANCE)
@@ -131,5 +147,10 @@ def deviation_table(validation: Validation) -> list[str]:
                 for j in range(len(v.alpha_levels))
             ]
             whole = deviation_percent(predicted, measured[channel])
-            lines.append(f"{name:<24}{channel:<9}" + "".join(f"{c:12.2f}" for c in cells) + f"{whole:10.2f}")
+            lines.append(f"{name:<24}{channel:<9}" + "".join(_cell(c, 12) for c in cells) + _cell(whole, 10))
     return lines
+
+
+def _cell(eps: float, width: int) -> str:
+    """A table cell of eps [%], ``-`` where eq (44) is undefined."""
+    return f"{'-':>{width}}" if np.isnan(eps) else f"{eps:{width}.2f}"

@@ -62,12 +62,24 @@ from numpy.typing import ArrayLike, NDArray
 from tire_eucb.errors import TireFileError
 from tire_eucb.models.friction import speed_dependent_friction
 from tire_eucb.number_check import require_number
+from tire_eucb.output_file import write_atomically
 from tire_eucb.yaml_file import check_keys, description_and_numbers, read_yaml
 
 FloatArray = NDArray[np.float64]
 
 V_NOMINAL_DEFAULT = 16.7
 """Default nominal speed [m/s] (60 km/h, the usual LONGVL of MF-Tyre files)."""
+
+STIFFNESS_MAX = 1e8
+"""Largest accepted ``kx``, ``ky`` [N per unit slip, N/rad]: a thousand times a passenger car
+tyre's (about 1e5). Any bound would do for the arithmetic: the slips the kinematics give stay
+below about 1e19 in magnitude (``tan(alpha)`` near 90 deg over the locked-wheel floor of
+``1 + kappa``), so ``k S`` stays finite."""
+
+FRICTION_MAX = 10.0
+"""Largest accepted friction coefficient (``mu_x, mu_y, mu_sx, mu_sy``) [-]: tyre-road friction
+stays below about 3 even for racing slicks on a prepared surface; the bound refuses a file
+whose forces would overflow (``mu F_z``) rather than say where physics ends."""
 
 
 @dataclass(frozen=True)
@@ -155,8 +167,11 @@ class BrushTire:
     """Where the parameters came from (a file path), for messages."""
 
     def __post_init__(self) -> None:
-        positive = ["kx", "ky", "mu_x", "mu_y", "fz_nominal", "v_nominal"]
-        for key in positive:
+        for key in ("kx", "ky"):
+            _require(self, key, getattr(self, key), lambda v: 0 < v <= STIFFNESS_MAX, f"in (0, {STIFFNESS_MAX:g}]")
+        for key in ("mu_x", "mu_y"):
+            _require(self, key, getattr(self, key), lambda v: 0 < v <= FRICTION_MAX, f"in (0, {FRICTION_MAX:g}]")
+        for key in ("fz_nominal", "v_nominal"):
             _require(self, key, getattr(self, key), lambda v: v > 0, "> 0")
         for key in ("kx_load_exponent", "ky_load_exponent"):
             _require(self, key, getattr(self, key), lambda v: 0 <= v <= 1.5, "in [0, 1.5]")
@@ -168,8 +183,7 @@ class BrushTire:
         if self.dynamic is not None:
             for f in fields(DynamicFriction):
                 value = getattr(self.dynamic, f.name)
-                bound = (lambda v: v >= 0, ">= 0") if f.name.startswith("h_") else (lambda v: v > 0, "> 0")
-                _require(self, f.name, value, *bound)
+                _require(self, f.name, value, *_DYNAMIC_RANGES[f.name[:-1]])
 
     def shifted_alpha(self, alpha: ArrayLike) -> FloatArray:
         """The slip angle the models see, ``alpha + alpha_offset`` [rad]."""
@@ -235,6 +249,14 @@ class BrushTire:
         mu_x = speed_dependent_friction(mu_sx, mu_dx, d.h_x, d.v_mx, vsx)  # eq (30)
         mu_y = speed_dependent_friction(mu_sy, mu_dy, d.h_y, d.v_my, vsy)  # eq (30)
         return BrushCoefficients(kx, ky, mu_x, mu_y, mu_sx, mu_sy, mu_dx, mu_dy)
+
+
+_DYNAMIC_RANGES = {
+    "mu_s": (lambda v: 0 < v <= FRICTION_MAX, f"in (0, {FRICTION_MAX:g}]"),
+    "h_": (lambda v: v >= 0, ">= 0"),
+    "v_m": (lambda v: v > 0, "> 0"),
+}
+"""Range of each key of :class:`DynamicFriction` by its name without the axis."""
 
 
 def _power_law(value: float, load_ratio: FloatArray, exponent: float) -> FloatArray:
@@ -352,16 +374,18 @@ def write_brush_tire(tire: BrushTire, path: str | Path, header: str = "") -> Non
         The tyre.
     path : str or Path
         Destination; written to a temporary file first and renamed, so it appears
-        complete or not at all.
+        complete or not at all (:func:`~tire_eucb.output_file.write_atomically`).
     header : str
         Comment lines to put first (without ``#``).
+
+    Raises
+    ------
+    OutputError
+        If the file cannot be written.
     """
-    path = Path(path)
     lines = [f"# {line}" for line in header.splitlines()]
     lines += [
         f"{key}: {value!r}" if isinstance(value, float) else f"{key}: {json.dumps(value)}"
         for key, value in brush_tire_to_mapping(tire).items()
     ]  # fmt: skip (JSON strings are YAML)
-    tmp = path.with_name(f".{path.name}.tmp")
-    tmp.write_text("\n".join(lines) + "\n", encoding="utf-8")
-    tmp.replace(path)
+    write_atomically(path, lambda handle: handle.write("\n".join(lines) + "\n"))

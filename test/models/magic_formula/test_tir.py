@@ -8,7 +8,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from tire_eucb.errors import TireFileError
+from tire_eucb.errors import OutputError, TireFileError
 from tire_eucb.models.magic_formula import MagicFormulaTire, mf_forces, read_tir, write_tir
 
 from .conftest import SHIPPED, SYNTHETIC, tir_text
@@ -122,9 +122,29 @@ def test_blank_optional_value_takes_the_default(write_tir_text) -> None:
     assert read_tir(write_tir_text(text)).coefficient("PKY4") == 2.0
 
 
-def test_duplicate_key_last_one_wins(write_tir_text) -> None:
+def test_key_twice_in_one_section_is_refused_naming_both_lines(write_tir_text) -> None:
     text = CLEAN + "[LONGITUDINAL_COEFFICIENTS]\nPDX1 = 1.25\n"
+    with pytest.raises(TireFileError) as error:
+        read_tir(write_tir_text(text))
+    first, second = line_of(CLEAN, "PDX1 ="), len(text.splitlines())
+    assert f"lines {first} and {second}: PDX1 given twice in [LONGITUDINAL_COEFFICIENTS]" in str(error.value)
+
+
+def test_key_in_two_sections_the_later_one_wins(write_tir_text) -> None:
+    text = CLEAN + "[LATERAL_COEFFICIENTS]\nPDX1 = 1.25\n"
     assert read_tir(write_tir_text(text)).coefficient("PDX1") == 1.25
+
+
+def test_file_cut_in_the_middle_of_a_line_is_refused_at_that_line(tmp_path: Path) -> None:
+    text = SHIPPED["6.1"].read_text(encoding="latin-1")
+    cut = text[: text.index("VERTICAL_STIFFNESS") + len("VERTICAL_STIFFNESS ")]
+    path = tmp_path / "cut.tir"
+    path.write_text(cut, encoding="latin-1")
+    with pytest.raises(TireFileError) as error:
+        read_tir(path)
+    assert f"line {len(cut.splitlines())}: VERTICAL_STIFFNESS: no '=' after the key (a truncated file?)" in str(
+        error.value
+    )
 
 
 def replace_line(text: str, key: str, new: str | None) -> str:
@@ -149,6 +169,8 @@ def line_of(text: str, fragment: str) -> int:
         ("FITTYP", "FITTYP = 5", "value 5 is not supported"),
         ("FITTYP", "FITTYP = 61.5", "not supported"),
         ("FNOMIN", "FNOMIN = 0", "must be > 0"),
+        ("LONGVL", "LONGVL = 0", "must be > 0, got 0.0"),
+        ("LONGVL", "LONGVL = -16.7", "must be > 0, got -16.7"),
         ("FNOMIN", "FNOMIN =", "essential key missing"),
         ("FZMAX", "FZMAX = 50", "FZMIN = 100.0 > FZMAX = 50.0"),
         ("LENGTH", "LENGTH = 'mm'", "not supported"),
@@ -218,7 +240,7 @@ def test_write_read_round_trip_messy_and_changed(write_tir_text, tmp_path: Path)
 
 
 def test_write_to_a_bad_place(shipped, tmp_path: Path) -> None:
-    with pytest.raises(TireFileError, match="cannot write"):
+    with pytest.raises(OutputError, match="cannot write"):
         write_tir(shipped["6.1"], tmp_path / "no_such_dir" / "x.tir")
 
 

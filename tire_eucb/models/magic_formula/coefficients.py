@@ -230,8 +230,9 @@ RANGES: tuple[tuple[str, str], ...] = (
     ("CAMMIN", "CAMMAX"),
 )
 
-#: Keys that must be strictly positive (they divide, or scale a divisor).
-POSITIVE: tuple[str, ...] = ("FNOMIN", "UNLOADED_RADIUS", "NOMPRES", "LFZO", "FZMAX")
+#: Keys that must be strictly positive (they divide, or scale a divisor; LONGVL is the speed of
+#: every point given without one: 0 gives zero force, a negative one reverses F_x).
+POSITIVE: tuple[str, ...] = ("FNOMIN", "UNLOADED_RADIUS", "NOMPRES", "LFZO", "FZMAX", "LONGVL")
 
 #: FITTYP values and the Magic Formula version each one means.
 FITTING_TYPES: MappingProxyType[int, str] = MappingProxyType({6: "5.2", 21: "5.2", 61: "6.1", 62: "6.2"})

@@ -9,12 +9,14 @@ The reader is lenient with layout and strict with values:
 * numbers such as ``1.2E-3``, ``-.5``, ``+3.``, Fortran ``1.0D-3``;
 * unknown sections and keys are kept (written back) but not interpreted;
   the obsolete ``[SHAPE]`` table of MF 5.2 files is skipped, as MFeval does;
-* a key given twice: the later value wins, as in MFeval;
+* a key given in two sections: the later value wins, as in MFeval;
 * a blank value (``PDX1 =``) counts as absent, so the default applies.
 
 Every unusable entry is collected and reported in ONE
 :class:`~tire_eucb.errors.TireFileError` naming the file, line and key: a value
-that is not a number for a numeric key, a missing ``=`` after a known key, a
+that is not a number for a numeric key, a key given twice in one section (one
+of them is a mistake, and which is unknown), a line that starts with a key name
+but has no ``=`` (a mistyped entry, or a file cut off in the middle of a line), a
 missing essential key (FITTYP, FNOMIN, UNLOADED_RADIUS), an unsupported FITTYP,
 non-SI units, and the checks of
 :class:`~tire_eucb.models.magic_formula.tire.MagicFormulaTire`.
@@ -37,6 +39,7 @@ from tire_eucb.models.magic_formula.tire import (
     TirOrigin,
     check_entries,
 )
+from tire_eucb.output_file import write_atomically
 
 _NUMBER = re.compile(r"[+-]?(?:\d+(?:\.\d*)?|\.\d+)(?:[eEdD][+-]?\d+)?")
 _KEY = re.compile(r"[A-Za-z_][A-Za-z0-9_]*")
@@ -77,6 +80,7 @@ def read_tir(path: str | os.PathLike[str]) -> MagicFormulaTire:
     numeric_at: dict[str, tuple[str, int]] = {}
     text_at: dict[str, tuple[str, int]] = {}
     problems: list[str] = []
+    first_at: dict[tuple[str, str], int] = {}
     section = ""
     for number, line in enumerate(text.splitlines(), start=1):
         stripped = line.strip()
@@ -93,14 +97,18 @@ def read_tir(path: str | os.PathLike[str]) -> MagicFormulaTire:
         key = key_text.strip().upper()
         if not equals:
             first = content.split()[0].upper() if content.split() else ""
-            if first in COEFFICIENTS:
-                problems.append(f"{file}, line {number}: {first}: no '=' before the value")
-            continue
+            if _KEY.fullmatch(first):  # a key without '=': mistyped, or the file ends in the middle of it
+                problems.append(f"{file}, line {number}: {first}: no '=' after the key (a truncated file?)")
+            continue  # a line of numbers: a table row of an unknown section, ignored
         if not key:
             problems.append(f"{file}, line {number}: no key name before '='")
             continue
         if not _KEY.fullmatch(key):
             continue  # not a key name: unknown, harmless, ignored
+        first_line = first_at.setdefault((section, key), number)
+        if first_line != number:
+            problems.append(f"{file}, lines {first_line} and {number}: {key} given twice in [{section}]")
+            continue
         value, quoted = _unquote(value_text.strip())
         if not value:
             # Blank value: absent, the default applies. The line is kept so that
@@ -116,13 +124,13 @@ def read_tir(path: str | os.PathLike[str]) -> MagicFormulaTire:
             values[key] = parsed
             numeric_at[key] = (section, number)
             if key not in TEXT_KEYS:
-                texts.pop(key, None)  # a later entry of the same key wins
+                texts.pop(key, None)  # a later entry of the key, in another section, wins
         elif key in COEFFICIENTS or (key == "MASS" and not quoted):
             problems.append(f"{file}, line {number}: {key} = {value!r}: not a number")
         else:
             texts[key] = value
             text_at[key] = (section, number)
-            values.pop(key, None)  # a later entry of the same key wins
+            values.pop(key, None)  # a later entry of the key, in another section, wins
     origin = TirOrigin(path=str(file), numeric=numeric_at, text=text_at)
     problems += check_entries(values, texts, origin)
     if problems:
@@ -151,8 +159,9 @@ def write_tir(tire: MagicFormulaTire, path: str | os.PathLike[str]) -> Path:
 
     Raises
     ------
-    TireFileError
-        If the file cannot be written.
+    OutputError
+        If the file cannot be written (:func:`~tire_eucb.output_file.write_atomically`:
+        complete or not at all).
     """
     origin = tire.origin if tire.origin is not None else TirOrigin()
     sections: dict[str, list[str]] = {}
@@ -174,10 +183,7 @@ def write_tir(tire: MagicFormulaTire, path: str | os.PathLike[str]) -> Path:
         lines.append(f"[{section}]")
         lines.extend(sections[section])
     file = Path(path)
-    try:
-        file.write_text("\n".join(lines) + "\n", encoding="utf-8")
-    except OSError as error:
-        raise TireFileError(f"cannot write tyre property file {file}: {error.strerror or error}") from error
+    write_atomically(file, lambda handle: handle.write("\n".join(lines) + "\n"))
     return file
 
 
