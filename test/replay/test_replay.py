@@ -151,6 +151,26 @@ def test_a_short_recording_cut_short_replays_what_is_there(tmp_path: Path, param
     read_results(out / "results.mcap")
 
 
+def test_an_output_folder_that_is_a_file_is_one_line(tmp_path: Path, params: Path, capsys) -> None:
+    bag = drive_bag(tmp_path / "bag", 1.0)
+    (tmp_path / "afile").write_text("mine")
+    assert replay(bag, "--params", params, "--out", tmp_path / "afile") == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "afile" in err and "Traceback" not in err
+    assert (tmp_path / "afile").read_text() == "mine"
+
+
+def test_a_bag_that_gives_nothing_leaves_no_output_folder(tmp_path: Path, params: Path, capsys) -> None:
+    # the imu on another clock, 10 s ahead: each of its messages is dropped, no force is ever due
+    bag = drive_bag(tmp_path / "bag", 1.0, stamp_of=lambda role, k, t: t + 10.0 if role == "imu" else t)
+    assert replay(bag, "--params", params, "--out", tmp_path / "out") == 2
+    assert "no force output" in capsys.readouterr().err
+    assert not (tmp_path / "out").exists()
+    (tmp_path / "mine").mkdir()
+    assert replay(bag, "--params", params, "--out", tmp_path / "mine") == 2
+    assert (tmp_path / "mine").is_dir()  # a folder that was there stays
+
+
 def test_not_a_bag_is_one_line(tmp_path: Path, params: Path, capsys) -> None:
     assert replay(tmp_path / "nothing", "--params", params, "--out", tmp_path / "out") == 2
     err = capsys.readouterr().err
@@ -176,6 +196,7 @@ def test_several_bags_in_parallel_with_a_table(tmp_path: Path, params: Path, cap
     assert "c: not a rosbag2 folder" in captured.err
     rows = read_csv(out / "summary.csv")
     assert [r["status"] for r in rows] == ["complete", "complete", "failed"]
+    assert rows[0]["out"] == str(out / "a") and rows[2]["out"] == ""  # a failed bag has no output folder
     assert rows[0]["rmse_mu_x"] and float(rows[0]["mu_x"]) > 0
     for name in ("a", "b"):
         assert sorted(p.name for p in (out / name).iterdir()) == sorted(OUTPUTS)

@@ -44,6 +44,7 @@ from tire_eucb.bag.messages import (
     diagnostic_status,
 )
 from tire_eucb.estimation.report import EstimateReport
+from tire_eucb.output_file import make_folder
 from tire_eucb.pipeline.diagnostics import DiagnosticRecord
 from tire_eucb.pipeline.pipeline import WheelForces
 from tire_eucb.vehicle.wheels import WHEEL_NAMES
@@ -119,14 +120,20 @@ class ReplayOutputs:
         The output folder; created if missing.
     wheel_frames : sequence of str
         ``frame_id`` of the four force topics, FL, FR, RL, RR.
+
+    Raises
+    ------
+    OutputError
+        If the folder cannot be made (a file in its place).
     """
 
     def __init__(self, out: Path, wheel_frames: tuple[str, ...]) -> None:
         self.out = out
+        self._made_out = not out.exists()  # then discard() removes it again
         self.partial = out / PARTIAL
-        if self.partial.exists():
+        if self.partial.is_dir():
             shutil.rmtree(self.partial)
-        self.partial.mkdir(parents=True)
+        make_folder(self.partial)
         self.wheel_frames = wheel_frames
         self.writer = Writer(self.partial / "results", version=9, storage_plugin=StoragePlugin.MCAP)
         self.writer.open()
@@ -192,6 +199,8 @@ class ReplayOutputs:
         self.partial.rmdir()
 
     def discard(self) -> None:
-        """Close and delete everything (nothing was processed)."""
+        """Close and delete everything (nothing was processed), the output folder too if this made it."""
         self._close()
         shutil.rmtree(self.partial, ignore_errors=True)
+        if self._made_out:
+            shutil.rmtree(self.out, ignore_errors=True)

@@ -51,7 +51,7 @@ class BagOutcome:
         if self.result is not None:
             return {**self.result.row, "error": ""}
         status = "not started" if self.error is None else "failed"
-        return {"bag": str(self.bag), "status": status, "out": str(self.out), "error": self.error or "interrupted"}
+        return {"bag": str(self.bag), "status": status, "out": "", "error": self.error or "interrupted"}
 
 
 def output_folders(bags: Sequence[Path], out: Path) -> list[Path]:
