@@ -6,7 +6,7 @@
 # the tyre identified from the shipped MF 6.1 file. Units are SI.
 tire_eucb_node:
   ros__parameters:
-    # Tyre: an EUCB tyre YAML (keys in README, "Tyre parameter file"). A relative path is
+    # Tyre: an EUCB tyre YAML (keys in README, "Tyre files"). A relative path is
     # taken from this file's folder; empty means the shipped config/tires/mf61_eucb.yaml.
     # All four tyres are alike. A valid change takes effect at once (the filter restarts).
     tire_file: ""

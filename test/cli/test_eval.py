@@ -118,7 +118,7 @@ def test_bad_input_one_line_exit_2_no_output(
     [
         ("magic", PAPER, "invalid choice: 'magic'"),
         ("mf", PAPER, "model 'mf' needs a .tir file"),
-        ("eucb-dynamic", MF61, "needs a tyre YAML with speed-dependent friction"),
+        ("eucb-dynamic", MF61, "needs a tyre YAML (the speed-dependent friction keys), got a .tir"),
         ("eucb", ROOT / "no_such.yaml", "cannot read tyre file"),
     ],
 )

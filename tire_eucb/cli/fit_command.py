@@ -40,7 +40,11 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:  # type: ignore[
     parser.add_argument("--data", required=True, nargs="+", type=Path, help="measurement files")
     parser.add_argument("--output", required=True, type=Path, help="tyre YAML (eucb*) or .tir (mf) to write")
     parser.add_argument("--report", type=Path, help="folder for the fit report and residual plots")
-    parser.add_argument("--offsets", action="store_true", help="also fit lateral offsets (ply-steer, conicity)")
+    parser.add_argument(
+        "--offsets",
+        action="store_true",
+        help="also fit the lateral offsets (ply-steer, conicity) and the driving/braking friction asymmetry",
+    )
     parser.add_argument("--fz-nominal", type=float, help="nominal load of the result [N]")
     parser.add_argument("--combined", action="store_true", help="mf: also fit the combined-slip coefficients")
     parser.add_argument("--template", type=Path, help="mf: .tir whose other entries the result keeps")

@@ -194,7 +194,8 @@ def evaluate(model: str, tire: Tire, points: OperatingPoints) -> tuple[FloatArra
     if isinstance(tire, MagicFormulaTire):
         if model not in _MF_MODELS:
             raise UsageError(
-                f"model {model!r} needs a tyre YAML with speed-dependent friction, got a .tir file ({tire.source})"
+                f"model {model!r} needs a tyre YAML (the speed-dependent friction keys), "
+                f"got a .tir file ({tire.source})"
             )
         return _MF_MODELS[model](tire, points)
     if model not in _BRUSH_MODELS:
