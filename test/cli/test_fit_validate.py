@@ -61,9 +61,15 @@ def test_fit_eucb_writes_a_tyre_and_a_report(tmp_path: Path, data: dict[str, Pat
 def test_fit_mf_with_combined_and_validate(tmp_path: Path, data: dict[str, Path]) -> None:
     tire, tir, report = tmp_path / "tire.yaml", tmp_path / "fit.tir", tmp_path / "validation"
     assert run_cli("fit", "--model", "eucb-dynamic", "--data", data["dat"], "--output", tire).returncode in (0, 1)
-    result = run_cli("fit", "--model", "mf", "--combined", "--data", data["dat"], "--output", tir)
+    fit_report = tmp_path / "fit_mf"
+    args = ("--model", "mf", "--combined", "--data", data["dat"], "--output", tir, "--report", fit_report)
+    result = run_cli("fit", *args)
     assert result.returncode in (0, 1), result.stderr
     assert read_tir(tir).fitting_type == "6.1"
+    text = (fit_report / "fit_report.txt").read_text()
+    assert "solver: " in text
+    pcx1 = next(line for line in text.splitlines() if line.strip().startswith("PCX1: fitted"))
+    assert float(pcx1.split()[-1]) == pytest.approx(read_tir(tir).coefficient("PCX1"), rel=1e-5)
     result = run_cli("validate", "--data", data["dat"], "--tire", tire, "--mf", tir, "--report", report)
     assert result.returncode == 0, result.stderr
     with (report / "deviation.csv").open() as handle:

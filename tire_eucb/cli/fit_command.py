@@ -105,7 +105,12 @@ def _fit_mf(
         lon, lat, combined(steady) if args.combined else None, template=template,
         fnomin=args.fz_nominal, progress=bar.update,
     )  # fmt: skip
-    summary = [f"Magic Formula fit of {', '.join(map(str, args.data))}", f"fitted: {', '.join(result.fitted)}"]
+    values = result.tire.values
+    summary = [
+        f"Magic Formula fit of {', '.join(map(str, args.data))}",
+        f"solver: {result.message or 'converged'}",
+        *(f"  {name}: fitted {values[name]:.6g}" for name in result.fitted if name in values),
+    ]
     return _Fitted(
         lambda path: write_tir(result.tire, path), _mf_channels(result.tire, lon, lat), summary,
         result.converged, [result.message],
