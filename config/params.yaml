@@ -83,9 +83,9 @@ tire_eucb_node:
       max_steer: 1.0              # rad, road-wheel angle
 
     # A stamp further than this from the inputs' time (back or forward) is a jump. It is
-    # taken when the next message follows it (back: a bag loop or a restarted simulator, and
-    # the filter and latest values are reset); otherwise it was one bad stamp, and only
-    # that message is dropped. A smaller step back is an out-of-order message and is
+    # taken when a message of another input follows it (back: a bag loop or a restarted
+    # simulator, and the filter and latest values are reset); otherwise it was a bad stamp,
+    # and only that message is dropped. A smaller step back is an out-of-order message and is
     # dropped. Must exceed every timeout.
     time_jump: 1.0                # s
 

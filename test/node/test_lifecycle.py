@@ -41,7 +41,8 @@ def test_a_signal_in_the_middle_of_streaming_inputs_stops_the_node_cleanly(start
     assert "Traceback" not in node.log()
 
 
-def test_a_sigint_during_start_up_is_a_clean_stop(tmp_path, ros_domain):
+@pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM])
+def test_a_signal_during_start_up_is_a_clean_stop(tmp_path, ros_domain, sig):
     params = tmp_path / "params.yaml"
     write_params_file(params, {"tire_file": ""})
     for delay in (0.2, 0.7):  # during the imports, and once rclpy is in
@@ -52,7 +53,7 @@ def test_a_sigint_during_start_up_is_a_clean_stop(tmp_path, ros_domain):
             text=True,
         )
         time.sleep(delay)
-        node.send_signal(signal.SIGINT)
+        node.send_signal(sig)
         out, _ = node.communicate(timeout=20.0)
         assert node.returncode == 0 and "Traceback" not in out, out
 

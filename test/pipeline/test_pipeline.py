@@ -213,24 +213,38 @@ def test_one_message_with_a_wild_stamp_is_dropped_alone_and_the_estimate_kept(to
     results = feed(p, T0 + 0.5, T0 + 1.0)
     assert p.resets == 0
     # the next message (feed gives odom first) continues the inputs' time: the held one was the outlier
-    assert results[0].discarded[0] == topic and "did not follow it" in results[0].discarded[1]
+    assert results[0].discarded[0] == topic and "none of them followed it" in results[0].discarded[1]
     assert sum(r.forces is not None for r in results) == 50  # no output lost after it
     dropped = p.health(T0 + 1.0).inputs[topic].dropped
-    assert dropped == {"stamp jumped away from the other inputs and the next message did not follow it": 1}
+    assert dropped == {"stamp jumped away from the other inputs and none of them followed it": 1}
     assert not np.allclose(p.estimator.mu, 0.5) and np.abs(p.estimator.mu - before).max() < 0.3
 
 
-def test_a_second_publisher_on_another_clock_is_dropped_and_the_filter_runs():
+@pytest.mark.parametrize("burst", [1, 2, 3])
+def test_a_second_publisher_on_another_clock_is_dropped_and_the_filter_runs(burst):
     p = make_pipeline()
     results = []
-    for k in range(100):  # odom from a second source, stamped 100 s behind, between the good messages
+    for k in range(100):  # odom from a second source, stamped 100 s behind, after each good one
         t = T0 + 0.01 * k
         odom, imu, joints = messages(t)
-        results += [p.process(odom), p.process(replace(odom, stamp=t - 100.0)), p.process(imu), p.process(joints)]
+        results.append(p.process(odom))
+        results += [p.process(replace(odom, stamp=t - 100.0 + 1e-3 * i)) for i in range(burst)]  # agree, same input
+        results += [p.process(imu), p.process(joints)]
     assert p.resets == 0 and p.filter_steps == 100 and p.forces_published == 100
     status = p.health(T0 + 1.0).inputs["odom"]
-    assert status.accepted == 100 and sum(status.dropped.values()) == 100  # each one shown up by the next imu
-    assert sum(r.discarded == ("odom", r.discarded[1]) for r in results if r.discarded) == 100
+    assert status.accepted == 100 and sum(status.dropped.values()) == 100 * burst  # each shown up by the next imu
+    assert all(r.discarded[0] == "odom" for r in results if r.discarded)
+
+
+def test_a_wild_stamp_repeated_on_one_input_is_dropped_not_taken_for_a_jump():
+    p = make_pipeline(**{"estimator.initial_mu": 0.5})
+    feed(p, T0, T0 + 0.5)
+    odom, _, _ = messages(T0 + 0.5)
+    assert p.process(replace(odom, stamp=0.0)).held
+    assert p.process(replace(odom, stamp=0.0)).held  # the same input again proves nothing
+    results = feed(p, T0 + 0.5, T0 + 0.6)
+    assert p.resets == 0 and results[0].discarded[0] == "odom"
+    assert sum(p.health(T0 + 0.6).inputs["odom"].dropped.values()) == 2
 
 
 def test_a_pause_in_the_stamps_is_taken_without_a_reset():

@@ -2,11 +2,13 @@
 
 Spins the node until SIGINT or SIGTERM, then exits 0 (:mod:`.run`). This module
 imports nothing heavy: rclpy, numpy and scipy take about a second to import,
-and a Ctrl-C in that second is a request to stop like any other, not a traceback.
+and a SIGINT or SIGTERM in that second is a request to stop like any other, not a
+traceback or a kill.
 """
 
 from __future__ import annotations
 
+import signal
 import sys
 from collections.abc import Sequence
 from typing import NoReturn
@@ -27,8 +29,9 @@ def main(args: Sequence[str] | None = None) -> int:
         parameter file or argument.
     """
     argv = list(sys.argv if args is None else args)
+    signal.signal(signal.SIGTERM, signal.default_int_handler)  # as SIGINT until run() installs its own
     try:
-        from tire_eucb.node.run import run  # here, not above: a SIGINT during the import is a clean stop
+        from tire_eucb.node.run import run  # here, not above: a signal during the import is a clean stop
 
         return run(argv)
     except KeyboardInterrupt:  # before rclpy's signal handlers are in, or after they are gone

@@ -138,8 +138,8 @@ PARAMETERS: tuple[ParameterSpec, ...] = (
     ParameterSpec("limits.max_acceleration", 50.0, "largest plausible |a_x|, |a_y| from imu [m/s^2]", 1.0, 1000.0),
     ParameterSpec("limits.max_wheel_speed", 500.0, "largest plausible |wheel spin speed| [rad/s]", 1.0, 10000.0),
     ParameterSpec("limits.max_steer", 1.0, "largest plausible |road-wheel steer angle| [rad]", 0.01, 1.6),
-    ParameterSpec("time_jump", 1.0, "a stamp this far from the inputs' time is a jump, taken if the next "
-                  "message follows it (back: a bag loop, reset), else dropped; above the timeouts [s]", 1e-3, 1e6),
+    ParameterSpec("time_jump", 1.0, "a stamp this far from the inputs' time is a jump, taken if another "
+                  "input follows it (back: a bag loop, reset), else dropped; above the timeouts [s]", 1e-3, 1e6),
     ParameterSpec("qos.reliable", False, "subscribe reliable instead of best effort (sensor-data QoS)"),
     ParameterSpec("qos.depth", 10, "subscription queue depth", 1, 10000),
     ParameterSpec("diagnostics.period", 1.0, "period of /diagnostics [s]", 0.01, 60.0),

@@ -30,16 +30,18 @@ stamp. A stamp more than ``time_jump`` away from the inputs' time (the latest
 stamp accepted on any input), back or forward, is a *jump*: a bag loop, a
 restarted simulator, a recording paused, or one corrupt stamp (zero, an hour
 ahead) or a second publisher on another clock. One message cannot tell these
-apart, so a jumped message is held (:attr:`StepResult.held`) and the next
-message decides:
+apart, so a jumped message is held (:attr:`StepResult.held`), with the messages of
+the same input that jump with it (the same input again proves nothing: a second
+publisher on another clock, a stamp repeated), until a message of another input
+decides:
 
-- it jumped too, to within ``time_jump`` of the held one: the jump is real. A jump
+- it jumped too, to within ``time_jump`` of the held ones: the jump is real. A jump
   back resets the pipeline (filter, latest values; the counts stay); then the held
-  message and this one are taken. The held one gives no output of its own: the
-  inputs it would be combined with are from before the jump, older than
+  messages and this one are taken. The held ones give no output of their own: the
+  inputs they would be combined with are from before the jump, older than
   ``time_jump``, which exceeds every input timeout (:func:`.config.pipeline_config`);
-- it did not: the held message was the outlier and is dropped with its reason
-  (:attr:`StepResult.discarded`), and this one is taken as usual. A single bad
+- it continues the inputs' time: the held messages were outliers and are dropped with
+  their reason (:attr:`StepResult.discarded`), and this one is taken as usual. A bad
   stamp costs that message only, not the friction estimate.
 """
 
@@ -67,6 +69,10 @@ PERIOD_TOLERANCE = 1e-2
 """Share of the filter period by which a step may come early and still run: stamps in float seconds
 near 1.7e9 s (epoch time) are good to 0.24 us and sensor clocks jitter by microseconds, so a
 100 Hz filter on 100 Hz wheel speeds must not skip the steps that come 0.1 ms early."""
+
+HELD_LIMIT = 50
+"""Most messages of one input held while its jump waits for another input to follow (0.5 s at 100 Hz);
+beyond it the oldest is dropped."""
 
 STEER = "steer"
 """Key of the steer angles' monitor (they may come in their own joint_states messages)."""
@@ -108,7 +114,7 @@ class StepResult:
     held: bool = False
     """The message's stamp jumped (module docstring): held until the next message decides."""
     discarded: tuple[str, str] | None = None
-    """``(topic, reason)`` of a held message this one showed to be an outlier, dropped."""
+    """``(topic, reason)`` of the held messages this one showed to be outliers, dropped (the last of them)."""
 
 
 class Pipeline:
@@ -142,7 +148,7 @@ class Pipeline:
         self._last_filter_stamp: float | None = None
         self._pending: tuple[float, VehicleMeasurement, StepContext] | None = None
         self.latest_estimate: EstimateReport | None = None
-        self._held: PipelineInput | None = None
+        self._held: list[PipelineInput] = []
         for monitor in self.monitors.values():
             monitor.restart()
 
@@ -182,24 +188,27 @@ class Pipeline:
             return self._drop(topic, reason)
         if not math.isfinite(msg.stamp):
             return self._drop(topic, f"non-finite stamp {msg.stamp!r}")
-        held, self._held = self._held, None
         jumped = self._jump(msg.stamp) is not None
-        if held is not None:
-            if jumped and abs(msg.stamp - held.stamp) <= self.config.time_jump:  # the jump is real
-                back = self._jump(held.stamp) < 0  # type: ignore[operator]
+        held = self._held
+        if held and jumped and abs(msg.stamp - held[0].stamp) <= self.config.time_jump:
+            if topic != _topic(held[0]):  # another input followed the jump: it is real
+                self._held = []
+                back = self._jump(held[0].stamp) < 0  # type: ignore[operator]
                 if back:
                     self.reset()
-                self._take(held)  # no output of its own (module docstring)
+                for message in held:
+                    self._take(message)  # no output of their own (module docstring)
                 return replace(self._take(msg), reset=back)
-            discarded = self._discard(held)
-            if not jumped:
-                return replace(self._take(msg), discarded=discarded)
-            self._held = msg
+            discarded = self._discard(held.pop(0)) if len(held) == HELD_LIMIT else None
+            held.append(msg)  # the same input again: it proves nothing
             return StepResult(held=True, discarded=discarded)
+        discarded = None
+        while held:
+            discarded = self._discard(held.pop(0))
         if jumped:
-            self._held = msg
-            return StepResult(held=True)
-        return self._take(msg)
+            held.append(msg)
+            return StepResult(held=True, discarded=discarded)
+        return replace(self._take(msg), discarded=discarded)
 
     def _check(self, msg: PipelineInput) -> str | None:
         if isinstance(msg, JointStateInput):
@@ -225,10 +234,10 @@ class Pipeline:
         return stamp - now if abs(stamp - now) > self.config.time_jump else None
 
     def _discard(self, held: PipelineInput) -> tuple[str, str]:
-        """Drop a held message that the next one did not follow; its topic and reason."""
+        """Drop a held message that no other input followed; its topic and reason."""
         jump = self._jump(held.stamp)
         reason = (
-            f"stamp jumped away from the other inputs and the next message did not follow it: "
+            f"stamp jumped away from the other inputs and none of them followed it: "
             f"{held.stamp!r} s, {jump:+.3f} s from them"
         )
         topic = _topic(held)
