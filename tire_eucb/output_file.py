@@ -26,10 +26,15 @@ def write_atomically(path: str | Path, write: Callable[[TextIO], object]) -> Non
     """Write a text file (UTF-8, newlines as given) so that it appears complete or not at all.
 
     The text goes to a temporary file beside the destination, renamed over it at the
-    end. A symlink is followed: its target is written, the link stays. An existing
-    path that is not a regular file (a device such as ``/dev/stdout``, a fifo) is
-    written directly, since renaming over it would replace it. The file gets the
-    mode ``open()`` would give it: an existing file's own, else ``0o666`` less the umask.
+    end. A symlink is followed: its target is written, the link stays. The file gets the
+    mode ``open()`` would give it: an existing file's own, else ``0o666`` less the umask,
+    and an existing file that ``open()`` could not write (read-only) is refused as it
+    would be. Written in place instead, as ``open(path, "w")`` writes, since renaming
+    over them would replace them: an existing path that is not a regular file (a
+    device, a fifo), a path under ``/dev``, and a file with other hard links. A path that
+    names one of this process's open files (``/dev/stdout``, ``/dev/fd/1``, links into
+    ``/proc/self/fd``) is written to that file descriptor as it is: a shell's ``>>``
+    redirection keeps what came before.
 
     Parameters
     ----------
@@ -47,11 +52,19 @@ def write_atomically(path: str | Path, write: Callable[[TextIO], object]) -> Non
     path = Path(path)
     target = path.resolve()
     try:
-        existing = target.stat() if target.exists() else None
+        existing = path.stat() if path.exists() else None
         if existing is not None and stat.S_ISDIR(existing.st_mode):
             raise OutputError(f"{path}: is a folder, expected a file name")
-        if existing is not None and not stat.S_ISREG(existing.st_mode):
-            with target.open("w", newline="", encoding="utf-8") as handle:
+        if existing is not None and not os.access(path, os.W_OK):
+            raise OutputError(f"{path}: cannot write (Permission denied)")
+        inherited = _inherited_descriptor(path)
+        if inherited is not None:
+            with os.fdopen(os.dup(inherited), "w", newline="", encoding="utf-8") as handle:
+                write(handle)
+            return
+        in_place = path.absolute().parts[1:2] == ("dev",)
+        if existing is not None and (in_place or not stat.S_ISREG(existing.st_mode) or existing.st_nlink > 1):
+            with path.open("w", newline="", encoding="utf-8") as handle:
                 write(handle)
             return
         mode = stat.S_IMODE(existing.st_mode) if existing is not None else 0o666 & ~_umask()
@@ -96,6 +109,18 @@ def make_folder(path: str | Path) -> Path:
         reason = _FOLDER_REASONS.get(err.errno, err.strerror)
         raise OutputError(f"{path}: cannot make the folder ({reason})") from err
     return path
+
+
+def _inherited_descriptor(path: Path) -> int | None:
+    """The file descriptor of this process that ``path`` names through its symlinks, if any."""
+    for _ in range(8):  # /dev/stdout -> /proc/self/fd/1, /dev/fd -> /proc/self/fd: a few links at most
+        parts = path.absolute().parts
+        if parts[1:4] == ("proc", "self", "fd") and len(parts) == 5 and parts[4].isdigit():
+            return int(parts[4])
+        if not path.is_symlink():
+            return None
+        path = path.parent / os.readlink(path)
+    return None
 
 
 def _umask() -> int:

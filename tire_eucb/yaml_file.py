@@ -34,6 +34,8 @@ class NumberFriendlyLoader(yaml.SafeLoader):
         """The mapping of ``node``; a :class:`yaml.constructor.ConstructorError` on a repeated key."""
         first_line: dict[Any, int] = {}
         for key_node, _ in node.value:
+            if key_node.tag == "tag:yaml.org,2002:merge":
+                continue  # ``<<: *base``: the keys it brings may be overridden, that is its purpose
             key = self.construct_object(key_node, deep=deep)
             line = key_node.start_mark.line + 1
             if not isinstance(key, Hashable):

@@ -189,3 +189,36 @@ def test_output_file_mode_is_that_of_open(tmp_path: Path, points: Path) -> None:
     new.chmod(0o604)
     assert run_cli("eval", "--model", "eucb", "--tire", PAPER, "--input", points, "--output", new).returncode == 0
     assert stat.S_IMODE(new.stat().st_mode) == 0o604  # an existing file keeps its mode
+
+
+def test_output_to_standard_output_redirected_into_a_file_keeps_what_came_before(tmp_path: Path, points: Path) -> None:
+    log = tmp_path / "log.txt"
+    log.write_text("before\n")
+    with log.open("a") as handle:  # as a shell's >> gives it
+        run = subprocess.run(
+            [sys.executable, "-m", "tire_eucb", "eval", "--model", "eucb", "--tire", str(PAPER), "--input",
+             str(points), "--output", "/dev/stdout"],
+            stdout=handle, stderr=subprocess.PIPE, text=True, timeout=120, check=False,
+        )  # fmt: skip
+    assert run.returncode == 0, run.stderr
+    text = log.read_text()
+    assert text.startswith("before\nfz,kappa,alpha,note,fx,fy\n") and text.count("\n") == 5
+    assert log.is_file() and not log.is_symlink()
+
+
+def test_a_hard_linked_output_is_written_in_place(tmp_path: Path, points: Path) -> None:
+    first, second = tmp_path / "first.csv", tmp_path / "second.csv"
+    first.write_text("old\n")
+    os.link(first, second)
+    assert run_cli("eval", "--model", "eucb", "--tire", PAPER, "--input", points, "--output", second).returncode == 0
+    assert first.read_text() == second.read_text() and first.read_text().startswith("fz,kappa")
+
+
+@pytest.mark.skipif(os.geteuid() == 0, reason="root may write a read-only file")
+def test_a_read_only_output_file_is_refused_as_open_would(tmp_path: Path, points: Path) -> None:
+    locked = tmp_path / "locked.csv"
+    locked.write_text("keep\n")
+    locked.chmod(0o444)
+    result = run_cli("eval", "--model", "eucb", "--tire", PAPER, "--input", points, "--output", locked)
+    assert result.returncode == 2 and "Permission denied" in result.stderr
+    assert locked.read_text() == "keep\n"

@@ -12,6 +12,7 @@ from tire_eucb.errors import TireFileError
 from tire_eucb.models.brush_tire import FRICTION_MAX, STIFFNESS_MAX, BrushTire, DynamicFriction, load_brush_tire
 from tire_eucb.models.paper_tire import PAPER_SIM_TIRE
 from tire_eucb.models.registry import MODEL_NAMES, OperatingPoints, evaluate
+from tire_eucb.yaml_file import read_yaml
 
 CONFIG = Path(__file__).resolve().parents[2] / "config" / "tires"
 CORE = "kx: 90000.0\nky: 40000.0\nmu_x: 1.0\nmu_y: 0.7\nfz_nominal: 5000.0\n"
@@ -68,6 +69,13 @@ def test_bad_files_give_one_error_naming_key_and_file(tmp_path: Path, text: str,
 def test_missing_file(tmp_path: Path) -> None:
     with pytest.raises(TireFileError, match="cannot read tyre file"):
         load_brush_tire(tmp_path / "nope.yaml")
+
+
+def test_a_merge_key_still_loads_and_its_keys_may_be_overridden(tmp_path: Path) -> None:
+    text = "base: &base {kx: 90000.0, ky: 40000.0}\ntire:\n  <<: *base\n  ky: 50000.0\n"
+    path = tmp_path / "merged.yaml"
+    path.write_text(text)
+    assert read_yaml(path, "test file", TireFileError)["tire"] == {"kx": 90000.0, "ky": 50000.0}
 
 
 def test_binary_file_is_one_error_not_a_decode_traceback(tmp_path: Path) -> None:
