@@ -176,9 +176,28 @@ def test_an_overwritten_stretch_of_an_indexed_mcap_is_reported_with_what_was_rea
     storage.write_bytes(bytes(data))
     with BagReader(bag) as reader:
         records = list(reader.records())
-        assert reader.stopped is not None and "damaged after log time" in reader.stopped
+        assert reader.stopped is not None and "damaged: " in reader.stopped
         assert f"{len(records)} of the 1200 messages the bag's index counts" in reader.stopped
     assert 300 < len(records) < 900
+
+
+def test_a_chunk_that_rosbags_cannot_parse_gives_its_messages_before_the_damage(tmp_path: Path) -> None:
+    bag = write_bag(tmp_path / "bag", n=300)  # one chunk: rosbags raises on it before yielding any message
+    storage = bag / "bag.mcap"
+    data = bytearray(storage.read_bytes())
+    assert data[43] == 0x06 and data[52 + 28 : 52 + 32] == bytes(4)  # the chunk, uncompressed
+    offset = 52 + 28 + 4 + 8  # its records: opcode, length, content
+    for _ in range(400):  # the schemas, channels and the first messages
+        (length,) = struct.unpack_from("<Q", data, offset + 1)
+        offset += 9 + length
+    data[offset + 1 : offset + 9] = b"\xff" * 8  # a record's length overwritten: nothing after it parses
+    storage.write_bytes(bytes(data))
+    with BagReader(bag) as reader:
+        records = list(reader.records())
+        assert any("read the rest of bag.mcap record by record" in w for w in reader.warnings)
+        assert reader.stopped is not None and "damaged: " in reader.stopped
+    assert 200 < len(records) < 400
+    assert [r.log_time for r in records] == sorted(r.log_time for r in records)
 
 
 def test_corrupt_bytes_in_an_mcap_chunk_end_or_skip_cleanly(tmp_path: Path) -> None:

@@ -126,6 +126,17 @@ def test_stamp_problems_and_gaps_are_reported_and_survived(tmp_path: Path, param
     assert len(read_csv(out / "forces.csv")) > 250
 
 
+def test_a_looped_bag_resets_once_per_loop_and_says_so(tmp_path: Path, params: Path) -> None:
+    bag = drive_bag(tmp_path / "bag", 3.0, stamp_of=lambda role, k, t: t - 1.5 if k >= 150 else t)  # back 1.5 s
+    out = tmp_path / "out"
+    assert replay(bag, "--params", params, "--out", out) == 0
+    summary = (out / "summary.txt").read_text()
+    assert "joint_states 300 messages, 0 duplicated and 0 out-of-order stamps, 1 jumps back," in summary
+    assert "the stamps jumped back 1 times (a loop or a restart)" in summary
+    assert "dropped: none" in summary
+    assert len(read_csv(out / "forces.csv")) >= 295  # forces resume at once after the loop
+
+
 def test_truncated_mcap_replays_what_is_there(tmp_path: Path, params: Path) -> None:
     bag = drive_bag(tmp_path / "bag", 30.0)
     storage = bag / "bag.mcap"

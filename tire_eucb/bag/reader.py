@@ -287,10 +287,9 @@ class BagReader:
         Then an MCAP file is walked record by record (:mod:`.mcap_salvage`) and a sqlite3
         file read row by row (:mod:`.sqlite_salvage`).
         """
-        files = sorted(p for p in path.iterdir() if p.suffix in _STORAGE_SUFFIXES) if path.is_dir() else [path]
-        if len(files) != 1:
+        file = _storage_file(path)
+        if file is None:
             raise BagError(f"{self.path}: cannot open bag: {error}")
-        file = files[0]
         storage: Storage
         try:
             if file != path:
@@ -310,6 +309,36 @@ class BagReader:
             raise BagError(f"{self.path}: cannot open bag: {error}") from None
         return storage, list(storage.connections)
 
+    def _messages(self, wanted: list[Connection]) -> Iterator[tuple[Connection, int, bytes | memoryview]]:
+        """The storage's messages of ``wanted``; if rosbags fails inside an MCAP file, the rest walked.
+
+        rosbags reads an indexed file chunk by chunk and raises on a chunk whose records no
+        longer parse, before yielding any of it; a short recording is a single chunk. Then
+        the file is walked record by record (:class:`.mcap_salvage.SalvagedMcap`) for the
+        messages after the last one yielded: the damaged chunk's records up to the damage,
+        and the chunks after it.
+        """
+        last: int | None = None
+        try:
+            for message in self._storage.messages(wanted):
+                last = message[1]
+                yield message
+        except Exception as err:
+            file = _storage_file(self.path) if isinstance(self._storage, Reader) else None
+            if file is None or file.suffix != ".mcap":
+                raise
+            self.warnings.append(f"{self.path}: {_one_line(err)}; read the rest of {file.name} record by record")
+            walk = SalvagedMcap(file)
+            walk.open()
+            try:
+                by_id = {c.id: c for c in wanted}
+                same = [c for c in walk.connections if c.id in by_id and c.topic == by_id[c.id].topic]
+                for conn, log_time, raw in walk.messages(same):
+                    if last is None or log_time > last:
+                        yield by_id[conn.id], log_time, raw
+            finally:
+                walk.close()
+
     def _short(self, wanted: list[Connection], last_log: int) -> str | None:
         """Why the stream ended before the file's end without an error, or None if it did not.
 
@@ -318,22 +347,22 @@ class BagReader:
         records no longer parse, and what follows in that chunk is skipped), but yields fewer
         messages than its index counts.
         """
-        kept = f"kept the {sum(self.counts.values())} messages before"
         storage = self._storage
         if isinstance(storage, SalvagedMcap):
             if storage.stopped_at is None:
                 return None
             return (
                 f"{self.path}: the file ends inside the record at byte {storage.stopped_at} "
-                f"(of {storage.data_end}), after log time {last_log * 1e-9:.3f} s; {kept}"
+                f"(of {storage.data_end}), after log time {last_log * 1e-9:.3f} s; "
+                f"kept the {sum(self.counts.values())} messages before"
             )
         read = sum(self.counts.values()) + sum(self.undecodable.values())
         indexed = sum(c.msgcount for c in wanted)
         if read >= indexed:
             return None
         return (
-            f"{self.path}: damaged after log time {last_log * 1e-9:.3f} s: {read} of the {indexed} messages "
-            f"the bag's index counts on the topics read could be read; {kept}"
+            f"{self.path}: damaged: {read} of the {indexed} messages the bag's index counts on the topics read "
+            f"could be read, the last at log time {last_log * 1e-9:.3f} s"
         )
 
     def _select_roles(self) -> dict[str, list[Connection]]:
@@ -362,7 +391,7 @@ class BagReader:
             return
         last_log = self.start_time
         try:
-            for conn, log_time, raw in self._storage.messages(wanted):
+            for conn, log_time, raw in self._messages(wanted):
                 role = role_of[conn.id]
                 decoded = _decode(role, raw, conn.msgtype)
                 if decoded is None:
@@ -380,6 +409,12 @@ class BagReader:
             self.stopped = self._short(wanted, last_log)
         for topic, n in self.undecodable.items():
             self.warnings.append(f"{self.path}: {n} messages on {topic} did not deserialise: skipped")
+
+
+def _storage_file(path: Path) -> Path | None:
+    """The one storage file of a bag folder, or the file itself; None if there is not exactly one."""
+    files = sorted(p for p in path.iterdir() if p.suffix in _STORAGE_SUFFIXES) if path.is_dir() else [path]
+    return files[0] if len(files) == 1 else None
 
 
 def _one_line(err: Exception) -> str:

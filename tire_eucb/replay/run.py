@@ -103,7 +103,7 @@ class _Replay:
         self.order: StampOrder[BagRecord] = StampOrder()
         self.outputs = outputs
         self.span = span
-        self.stats = ReplayStatistics(dict(config.timeouts))
+        self.stats = ReplayStatistics(dict(config.timeouts), config.time_jump)
         self.scorer = TruthScorer()
         self.t0: float | None = None
         self.t_last = 0.0

@@ -32,9 +32,12 @@ class StampQuality:
 
     timeout: float
     """A stamp step longer than this is a gap [s]."""
+    time_jump: float = math.inf
+    """A stamp this much before the last is a jump back (a loop), not an out-of-order one [s]."""
     messages: int = 0
     duplicated: int = 0
     out_of_order: int = 0
+    jumps_back: int = 0
     gaps: int = 0
     longest_gap: float = 0.0
     longest_gap_at: float = 0.0
@@ -47,6 +50,10 @@ class StampQuality:
         if last is not None:
             if stamp_ns == last:
                 self.duplicated += 1
+                return
+            if stamp_ns < last - self.time_jump * 1e9:
+                self.jumps_back += 1  # the stamps start again from here
+                self.last = stamp_ns
                 return
             if stamp_ns < last:
                 self.out_of_order += 1
@@ -82,6 +89,7 @@ class ReplayStatistics:
     """What the summary reports, accumulated per message (module docstring)."""
 
     timeouts: dict[str, float]
+    time_jump: float = math.inf
     quality: dict[str, StampQuality] = field(default_factory=dict)
     forces: int = 0
     force_range: Extremes = field(default_factory=lambda: Extremes.empty(12))
@@ -98,7 +106,7 @@ class ReplayStatistics:
     last_std: tuple[float, float] = (math.nan, math.nan)
 
     def __post_init__(self) -> None:
-        self.quality = {role: StampQuality(self.timeouts[role]) for role in INPUT_ROLES}
+        self.quality = {role: StampQuality(self.timeouts[role], self.time_jump) for role in INPUT_ROLES}
 
     def add_forces(self, forces: WheelForces) -> None:
         """One force output."""
@@ -150,9 +158,15 @@ def _inputs_lines(stats: ReplayStatistics, health: PipelineHealth, t0: float) ->
         status = health.inputs.get(role)
         dropped = ", ".join(f"{k} {v}" for k, v in status.dropped.items()) if status and status.dropped else "none"
         gap = f", longest {q.longest_gap:.3f} s after t = {q.longest_gap_at - t0:.3f} s" if q.gaps else ""
+        jumps = f", {q.jumps_back} jumps back" if q.jumps_back else ""
         lines.append(
-            f"  {role:12s} {q.messages} messages, {q.duplicated} duplicated and {q.out_of_order} out-of-order stamps, "
-            f"{q.gaps} gaps > {q.timeout:g} s{gap}; dropped: {dropped}"
+            f"  {role:12s} {q.messages} messages, {q.duplicated} duplicated and {q.out_of_order} out-of-order stamps"
+            f"{jumps}, {q.gaps} gaps > {q.timeout:g} s{gap}; dropped: {dropped}"
+        )
+    if health.resets:
+        lines.append(
+            f"  the stamps jumped back {health.resets} times (a loop or a restart): the filter started again each "
+            "time; times below are stamps, so the passes overlap"
         )
     return lines
 
