@@ -8,6 +8,7 @@ traceback or a kill.
 
 from __future__ import annotations
 
+import os
 import signal
 import sys
 from collections.abc import Sequence
@@ -29,13 +30,23 @@ def main(args: Sequence[str] | None = None) -> int:
         parameter file or argument.
     """
     argv = list(sys.argv if args is None else args)
-    signal.signal(signal.SIGTERM, signal.default_int_handler)  # as SIGINT until run() installs its own
+    for sig in (signal.SIGINT, signal.SIGTERM):
+        signal.signal(sig, _stop_at_once)  # until run() installs its own
     try:
         from tire_eucb.node.run import run  # here, not above: a signal during the import is a clean stop
 
         return run(argv)
-    except KeyboardInterrupt:  # before rclpy's signal handlers are in, or after they are gone
+    except KeyboardInterrupt:  # after rclpy's signal handlers are gone
         return 0
+
+
+def _stop_at_once(signum: int, frame: object) -> None:
+    """A stop requested before the node exists: nothing to clean up, so exit 0 at once.
+
+    Raising ``KeyboardInterrupt`` instead would land wherever the import is, inside a C
+    extension's initialisation too, where it is not always caught.
+    """
+    os._exit(0)
 
 
 def console_main() -> NoReturn:

@@ -5,10 +5,11 @@
 Signals: rclpy's handlers turn SIGINT and SIGTERM into a shutdown of the context,
 which ends the spin (``ExternalShutdownException``), and then call the handler they
 found at init. That one is :class:`_StopRequest`, installed first: before rclpy's
-handlers are in it raises ``KeyboardInterrupt`` (a stop during start-up), and after
-that it only notes the request. Python's own SIGINT handler would raise
-``KeyboardInterrupt`` wherever the main thread is, inside rclpy's C++ calls too, which
-turns it into a ``RuntimeError`` there. A signal that lands while a callback publishes
+handlers are in it exits 0 at once (a stop during start-up, with nothing to clean
+up; as :mod:`.main` does during the imports), and after that it only notes the
+request. Python's own SIGINT handler would raise ``KeyboardInterrupt`` wherever the
+main thread is, inside rclpy's C++ calls too, which turns it into a ``RuntimeError``
+there. A signal that lands while a callback publishes
 makes that publish, or the executor's next wait, fail on the shut-down context with
 rclpy's ``RCLError`` (a ``RuntimeError``). That is the shutdown too, not a failure. Once
 the spin has ended, further signals are ignored while the node is destroyed, so a second
@@ -19,6 +20,7 @@ error and exit code 2.
 
 from __future__ import annotations
 
+import os
 import signal
 import sys
 from pathlib import Path
@@ -92,8 +94,8 @@ class _StopRequest:
 
     def __call__(self, signum: int, frame: object) -> None:
         self.requested = True
-        if not self.rclpy_handles_it:
-            raise KeyboardInterrupt
+        if not self.rclpy_handles_it:  # before rclpy.init: no node, nothing to clean up
+            os._exit(0)
 
 
 def _ignore_signals() -> None:
