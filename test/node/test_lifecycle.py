@@ -45,7 +45,7 @@ def test_a_signal_in_the_middle_of_streaming_inputs_stops_the_node_cleanly(start
 def test_a_signal_during_start_up_is_a_clean_stop(tmp_path, ros_domain, sig):
     params = tmp_path / "params.yaml"
     write_params_file(params, {"tire_file": ""})
-    for delay in (0.2, 0.7):  # during the imports, and once rclpy is in
+    for delay in (0.4, 1.0):  # during the imports (main() starts within 0.1 s), and about when rclpy is in
         node = subprocess.Popen(
             [sys.executable, "-m", "tire_eucb.node.main", "--ros-args", "--params-file", str(params)],
             stdout=subprocess.PIPE,
