@@ -27,6 +27,12 @@ def replay(*args: str | Path) -> int:
     return main(["replay", *map(str, args)])
 
 
+def replayed_summary(bag: Path, params: Path, out: Path) -> str:
+    """Replay ``bag`` into ``out`` (it must succeed) and return its summary."""
+    assert replay(bag, "--params", params, "--out", out) == 0
+    return (out / "summary.txt").read_text()
+
+
 def read_csv(path: Path) -> list[dict[str, str]]:
     with path.open(newline="") as handle:
         return list(csv.DictReader(handle))
@@ -116,8 +122,7 @@ def test_stamp_problems_and_gaps_are_reported_and_survived(tmp_path: Path, param
 
     bag = drive_bag(tmp_path / "bag", 4.0, stamp_of=stamp_of, skip=lambda role, k: 150 <= k < 200)
     out = tmp_path / "out"
-    assert replay(bag, "--params", params, "--out", out) == 0
-    summary = (out / "summary.txt").read_text()
+    summary = replayed_summary(bag, params, out)
     assert "joint_states 350 messages, 7 duplicated and 0 out-of-order stamps, 1 gaps > 0.1 s" in summary
     assert "imu          350 messages, 0 duplicated and 7 out-of-order stamps, 1 gaps > 0.1 s" in summary
     assert "odom stale" in summary
@@ -129,8 +134,7 @@ def test_stamp_problems_and_gaps_are_reported_and_survived(tmp_path: Path, param
 def test_a_looped_bag_resets_once_per_loop_and_says_so(tmp_path: Path, params: Path) -> None:
     bag = drive_bag(tmp_path / "bag", 3.0, stamp_of=lambda role, k, t: t - 1.5 if k >= 150 else t)  # back 1.5 s
     out = tmp_path / "out"
-    assert replay(bag, "--params", params, "--out", out) == 0
-    summary = (out / "summary.txt").read_text()
+    summary = replayed_summary(bag, params, out)
     assert "joint_states 300 messages, 0 duplicated and 0 out-of-order stamps, 1 jumps back," in summary
     assert "the stamps jumped back 1 times (a loop or a restart)" in summary
     assert "dropped: none" in summary
@@ -143,8 +147,7 @@ def test_truncated_mcap_replays_what_is_there(tmp_path: Path, params: Path) -> N
     data = storage.read_bytes()
     storage.write_bytes(data[: len(data) // 2])
     out = tmp_path / "out"
-    assert replay(bag, "--params", params, "--out", out) == 0
-    summary = (out / "summary.txt").read_text()
+    summary = replayed_summary(bag, params, out)
     assert "File end magic is invalid.; read bag.mcap record by record from its start" in summary
     assert "status: stopped early: " in summary and "the file ends inside the record at byte" in summary
     assert 500 < len(read_csv(out / "forces.csv")) < 2900
