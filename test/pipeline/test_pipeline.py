@@ -247,6 +247,16 @@ def test_a_wild_stamp_repeated_on_one_input_is_dropped_not_taken_for_a_jump():
     assert sum(p.health(T0 + 0.6).inputs["odom"].dropped.values()) == 2
 
 
+def test_a_message_held_when_the_input_ends_is_counted_as_dropped():
+    p = make_pipeline()
+    feed(p, T0, T0 + 0.2)
+    odom, _, _ = messages(T0 + 0.2)
+    assert p.process(replace(odom, stamp=0.0)).held
+    p.end_of_input()
+    status = p.health(T0 + 0.2).inputs["odom"]
+    assert status.accepted == 20 and sum(status.dropped.values()) == 1
+
+
 def test_a_pause_in_the_stamps_is_taken_without_a_reset():
     p = make_pipeline(**{"estimator.initial_mu": 0.5})
     feed(p, T0, T0 + 0.5)

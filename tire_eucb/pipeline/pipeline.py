@@ -210,6 +210,11 @@ class Pipeline:
             return StepResult(held=True, discarded=discarded)
         return replace(self._take(msg), discarded=discarded)
 
+    def end_of_input(self) -> None:
+        """The inputs have ended (a bag's end): messages still held for a jump are dropped as outliers."""
+        while self._held:
+            self._discard(self._held.pop(0))
+
     def _check(self, msg: PipelineInput) -> str | None:
         if isinstance(msg, JointStateInput):
             return check_joint_states(msg, self.config)

@@ -136,6 +136,7 @@ class _Replay:
         """Process the odom and imu messages still held for later wheel speeds (the bag's end)."""
         for item in self.order.flush():
             self._process(item)
+        self.pipeline.end_of_input()
 
     def _process(self, record: BagRecord) -> None:
         value, stamp_ns, log_time = record.value, record.stamp_ns, record.log_time
