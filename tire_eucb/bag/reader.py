@@ -264,13 +264,13 @@ class BagReader:
         if not path.exists():
             raise BagError(f"{path}: no such bag folder or file")
         if path.is_dir() and not (path / "metadata.yaml").exists():
-            files = sorted(p for p in path.iterdir() if p.suffix in _STORAGE_SUFFIXES)
-            if len(files) != 1:
+            file = _storage_file(path)
+            if file is None:
                 raise BagError(
                     f"{path}: not a rosbag2 folder (no metadata.yaml and not exactly one .mcap or .db3 file)"
                 )
-            self.warnings.append(f"{path}: no metadata.yaml; reading {files[0].name} alone")
-            path = files[0]
+            self.warnings.append(f"{path}: no metadata.yaml; reading {file.name} alone")
+            path = file
         elif path.is_file() and path.suffix not in _STORAGE_SUFFIXES:
             raise BagError(f"{path}: not a bag (expected a rosbag2 folder, a .mcap or a .db3 file)")
         try:

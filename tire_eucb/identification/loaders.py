@@ -194,9 +194,10 @@ def _read_ttc_dat(path: Path) -> Measurements:
 
 def _read_ttc_mat(path: Path) -> Measurements:
     try:
-        if path.stat().st_size < MAT_HEADER_BYTES:  # scipy fails on a shorter file with an IndexError
+        size = path.stat().st_size
+        if size < MAT_HEADER_BYTES:  # scipy fails on a shorter file with an IndexError
             raise InputDataError(
-                f"{path}: cannot read TTC .mat file: {path.stat().st_size} bytes, shorter than the "
+                f"{path}: cannot read TTC .mat file: {size} bytes, shorter than the "
                 f"{MAT_HEADER_BYTES}-byte header of a MATLAB v5/v7 file (truncated, or not a MATLAB file)"
             )
         content = scipy.io.loadmat(path, simplify_cells=True)
