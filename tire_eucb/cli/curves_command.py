@@ -3,10 +3,9 @@
 from __future__ import annotations
 
 import argparse
-import math
 from pathlib import Path
 
-from tire_eucb.errors import UsageError
+from tire_eucb.cli.arguments import require_positive
 from tire_eucb.models.paper_tire import PAPER_SIM_TIRE
 from tire_eucb.models.registry import Tire, load_tire
 
@@ -28,8 +27,7 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:  # type: ignore[
 def run(args: argparse.Namespace) -> int:
     """Draw the figures and print where they are."""
     tire: Tire = PAPER_SIM_TIRE if args.tire is None else load_tire(args.tire)
-    if args.fz is not None and not (math.isfinite(args.fz) and args.fz > 0):
-        raise UsageError(f"--fz must be a finite number > 0, got {args.fz}")
+    require_positive("--fz", args.fz)
     from tire_eucb.figures.brush_comparison import draw_brush_comparison
 
     paths = draw_brush_comparison(tire, Path(args.out), fz=args.fz)

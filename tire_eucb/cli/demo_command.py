@@ -19,7 +19,7 @@ from pathlib import Path
 import numpy as np
 
 from tire_eucb.bag.simulation_bag import write_simulation_bag
-from tire_eucb.errors import UsageError
+from tire_eucb.cli.arguments import require_non_negative, require_positive
 from tire_eucb.replay.outputs import FRICTION_CSV
 from tire_eucb.replay.run import REPORT_PNG, SUMMARY_TXT, replay_bag
 from tire_eucb.replay.summary import score_lines
@@ -48,10 +48,8 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:  # type: ignore[
 
 def run(args: argparse.Namespace) -> int:
     """Simulate, replay, print; exit 0."""
-    if args.duration is not None and not (math.isfinite(args.duration) and args.duration > 0):
-        raise UsageError(f"--duration must be a finite number > 0, got {args.duration}")
-    if args.seed < 0:
-        raise UsageError(f"--seed must be >= 0, got {args.seed}")
+    require_positive("--duration", args.duration)
+    require_non_negative("--seed", args.seed)
     scenario = SCENARIOS[SCENARIO]
     bag, replay = args.out / "bag", args.out / "replay"
     for folder in (bag, replay):

@@ -3,13 +3,13 @@
 from __future__ import annotations
 
 import argparse
-import math
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
+from tire_eucb.cli.arguments import require_positive
 from tire_eucb.errors import UsageError
 from tire_eucb.identification.fit_report import ChannelReport, deviation_failures, write_fit_report
 from tire_eucb.identification.loaders import read_many
@@ -88,8 +88,7 @@ class _Fitted:
 def _check_arguments(args: argparse.Namespace) -> None:
     if args.model != "mf" and (args.combined or args.template):
         raise UsageError("--combined and --template apply to --model mf only")
-    if args.fz_nominal is not None and not (math.isfinite(args.fz_nominal) and args.fz_nominal > 0):
-        raise UsageError(f"--fz-nominal must be a finite number > 0, got {args.fz_nominal}")
+    require_positive("--fz-nominal", args.fz_nominal)
     suffixes = _OUTPUT_SUFFIXES[args.model]
     if args.output.suffix.lower() not in suffixes:
         raise UsageError(f"--output {args.output}: --model {args.model} writes a {' or '.join(suffixes)} file")

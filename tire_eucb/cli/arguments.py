@@ -1,0 +1,19 @@
+"""The checks of numeric options that argparse's types do not make: one message for each kind."""
+
+from __future__ import annotations
+
+import math
+
+from tire_eucb.errors import UsageError
+
+
+def require_positive(option: str, value: float | None) -> None:
+    """Raise :class:`UsageError` unless ``value`` (None: not given) is a finite number > 0."""
+    if value is not None and not (math.isfinite(value) and value > 0):
+        raise UsageError(f"{option} must be a finite number > 0, got {value}")
+
+
+def require_non_negative(option: str, value: int) -> None:
+    """Raise :class:`UsageError` if ``value`` is negative (a seed)."""
+    if value < 0:
+        raise UsageError(f"{option} must be >= 0, got {value}")
