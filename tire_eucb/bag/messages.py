@@ -29,6 +29,7 @@ IMU = "sensor_msgs/msg/Imu"
 VECTOR3_STAMPED = "geometry_msgs/msg/Vector3Stamped"
 WRENCH_STAMPED = "geometry_msgs/msg/WrenchStamped"
 DIAGNOSTIC_ARRAY = "diagnostic_msgs/msg/DiagnosticArray"
+TF_MESSAGE = "tf2_msgs/msg/TFMessage"
 
 _T = TYPESTORE.types
 _Time = _T["builtin_interfaces/msg/Time"]
@@ -110,19 +111,43 @@ def imu(
     linear_acceleration: tuple[float, float, float],
     angular_velocity: tuple[float, float, float],
     frame_id: str = "base_link",
+    orientation: tuple[float, float, float, float] | None = None,
 ) -> Msg:
-    """``sensor_msgs/Imu`` without orientation (``orientation_covariance[0] = -1``, REP-145)."""
-    no_orientation = np.zeros(9)
-    no_orientation[0] = -1.0
+    """``sensor_msgs/Imu``; without ``orientation`` (x, y, z, w) ``orientation_covariance[0] = -1`` (REP-145)."""
+    covariance = np.zeros(9)
+    if orientation is None:
+        covariance[0] = -1.0
+    x, y, z, w = (0.0, 0.0, 0.0, 1.0) if orientation is None else orientation
     return _T[IMU](
         header=header(stamp, frame_id),
-        orientation=_Quaternion(x=0.0, y=0.0, z=0.0, w=1.0),
-        orientation_covariance=no_orientation,
+        orientation=_Quaternion(x=float(x), y=float(y), z=float(z), w=float(w)),
+        orientation_covariance=covariance,
         angular_velocity=_vector(*angular_velocity),
         angular_velocity_covariance=np.zeros(9),
         linear_acceleration=_vector(*linear_acceleration),
         linear_acceleration_covariance=np.zeros(9),
     )
+
+
+def tf_message(
+    stamp: float,
+    frame_id: str,
+    child_frame_id: str,
+    translation: tuple[float, float, float],
+    rotation: tuple[float, float, float, float],
+) -> Msg:
+    """``tf2_msgs/TFMessage`` of one ``geometry_msgs/TransformStamped``.
+
+    ``rotation`` (x, y, z, w) maps ``child_frame_id`` vectors into ``frame_id`` (tf2's convention).
+    """
+    x, y, z, w = rotation
+    transform = _T["geometry_msgs/msg/Transform"](
+        translation=_vector(*translation), rotation=_Quaternion(x=float(x), y=float(y), z=float(z), w=float(w))
+    )
+    stamped = _T["geometry_msgs/msg/TransformStamped"](
+        header=header(stamp, frame_id), child_frame_id=child_frame_id, transform=transform
+    )
+    return _T[TF_MESSAGE](transforms=[stamped])
 
 
 def vector3_stamped(stamp: float, x: float, y: float, z: float = 0.0, frame_id: str = "") -> Msg:

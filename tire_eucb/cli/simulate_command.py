@@ -4,7 +4,9 @@ The bag folder gets, besides the MCAP file and ``metadata.yaml``
 (:mod:`tire_eucb.bag.simulation_bag`): ``vehicle.yaml`` and ``tire.yaml`` (the
 matching vehicle and the EUCB tyre identified from the true tyre,
 :mod:`tire_eucb.simulation.estimator_files`), ``params.yaml`` (node parameters using
-them) and ``simulation.yaml`` (scenario, seed, tyre, duration, epoch). The folder is
+them), ``truth.csv`` (the truth series, :mod:`tire_eucb.simulation.truth_file`) and
+``simulation.yaml`` (scenario, seed, tyre, duration, epoch, sensor model and, with
+``--sensors realistic``, the real car's constants under ``calibration_truth``). The folder is
 built in a hidden staging folder of this run's own next to ``--out``
 (``.<name>.<pid>.<random>``) and moved there when complete. An existing ``--out`` is
 replaced only if it is empty or holds nothing but the files its ``.tire-eucb-files``
@@ -29,14 +31,21 @@ from tire_eucb.cli.arguments import require_duration, require_non_negative
 from tire_eucb.errors import UsageError
 from tire_eucb.output_rule import FolderLock, check_replaceable, make_missing, mark_own, remove_if_empty
 from tire_eucb.simulation.estimator_files import write_estimator_files
+from tire_eucb.simulation.real_car_sensors import REALISTIC_SENSORS, RealCarSensors
 from tire_eucb.simulation.run import DEFAULT_TIRE, simulate
 from tire_eucb.simulation.scenarios import SCENARIOS
+from tire_eucb.simulation.sensors import SensorSettings
+from tire_eucb.simulation.truth_file import TRUTH_CSV, calibration_truth, write_truth_csv
 
 MARKER = "simulation.yaml"
 """The file that describes the run (the folder's own manifest marks it as this command's)."""
 
 WRITTEN_BY = "tire-eucb simulate"
 """Its ``written_by`` value."""
+
+SENSOR_MODELS: dict[str, SensorSettings | RealCarSensors] = {"ideal": SensorSettings(), "realistic": REALISTIC_SENSORS}
+"""The sensor models of ``--sensors``: a test vehicle's (:mod:`tire_eucb.simulation.sensors`) or a
+production car's (:mod:`tire_eucb.simulation.real_car_sensors`)."""
 
 
 def add_parser(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
@@ -50,6 +59,18 @@ def add_parser(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) 
     parser.add_argument("--seed", type=int, default=0, help="seed of the sensor noise, >= 0 (default 0)")
     parser.add_argument("--tire", default=None, help=f"true tyre, a .tir file (default {DEFAULT_TIRE})")
     parser.add_argument("--duration", type=float, default=None, help="simulated time [s] (default the scenario's)")
+    parser.add_argument(
+        "--sensors",
+        choices=sorted(SENSOR_MODELS),
+        default="ideal",
+        help="sensor model: ideal (default) or realistic (a production car's: CAN wheel speeds, "
+        "IMU with gravity in a rotated imu_link, 20 Hz INS, radius and stiffness errors)",
+    )
+    parser.add_argument(
+        "--no-tf-static",
+        action="store_true",
+        help="with --sensors realistic: leave /tf_static (the IMU's mount) out of the bag",
+    )
     parser.set_defaults(run=run)
 
 
@@ -75,12 +96,13 @@ def _write(args: argparse.Namespace, out: Path) -> None:
     """Simulate and write ``out``, its lock held."""
     scenario = SCENARIOS[args.scenario]
     _check_out(out)  # again, under the lock
-    result = simulate(scenario, args.seed, args.tire, duration=args.duration)
+    result = simulate(scenario, args.seed, args.tire, duration=args.duration, sensors=SENSOR_MODELS[args.sensors])
     staging = Path(tempfile.mkdtemp(prefix=f".{out.name}.{os.getpid()}.", dir=out.parent))
     partial = staging / out.name
     try:
-        write_simulation_bag(result, partial)
+        write_simulation_bag(result, partial, tf_static=not args.no_tf_static)
         write_estimator_files(partial, result.vehicle, result.tire)
+        write_truth_csv(result, partial / TRUTH_CSV)
         info = {
             "written_by": WRITTEN_BY,
             "scenario": scenario.name,
@@ -90,6 +112,9 @@ def _write(args: argparse.Namespace, out: Path) -> None:
             "duration": result.duration,
             "epoch": result.epoch,
             "truth_mu_ref": {"mu_x": result.reference.mu_x, "mu_y": result.reference.mu_y},
+            "sensors": args.sensors,
+            "tf_static": result.errors is not None and not args.no_tf_static,
+            "calibration_truth": calibration_truth(result),
         }
         (partial / MARKER).write_text(yaml.safe_dump(info, sort_keys=False), encoding="utf-8")
         mark_own(partial, WRITTEN_BY)

@@ -7,12 +7,12 @@ the body frame it lies at ``(l_x, l_y)``, the arc through it has the curvature
 steers ``delta = atan(L c)``, limited to ``max_steer``.
 
 Longitudinal: the scenario demands an acceleration ``a`` (:mod:`.scenarios`); the
-force to deliver is ``m a - F_d + f_r m g`` (drag and rolling resistance
-compensated), delivered through a first-order lag of ``actuator_lag`` (brake
-pressure build-up and engine torque response take 0.1-0.3 s; a step of torque would
-also be a step of wheel slip no tyre follows). A positive force is drive torque
-``F R_e`` shared by the front
-wheels (a front-wheel-drive car); a negative one is brake torque ``|F| R_e``
+force to deliver is ``m a - F_d + f_r m g + m g sin theta`` (drag, rolling resistance
+and the grade theta compensated, as a driver holding a speed up a hill does), delivered
+through a first-order lag of ``actuator_lag`` (brake pressure build-up and engine torque
+response take 0.1-0.3 s; a step of torque would also be a step of wheel slip no tyre
+follows). A positive force is drive torque ``F R_e`` shared by the front wheels
+(a front-wheel-drive car); a negative one is brake torque ``|F| R_e``
 distributed ``brake_front_share`` to the front axle, half per wheel.
 
 ABS: each wheel's brake torque is scaled by
@@ -97,15 +97,17 @@ class Driver:
         delta = math.atan(self.vehicle.wheelbase * curvature)
         return max(-s.max_steer, min(s.max_steer, delta))
 
-    def actuation(self, state: PlantState, path: Path, acceleration: float) -> Actuation:
+    def actuation(self, state: PlantState, path: Path, acceleration: float, grade: float = 0.0) -> Actuation:
         """The commands of one step ``chassis.dt`` for the demanded longitudinal acceleration [m/s^2].
 
-        Called once per step: the delivered force is a state (it starts at the first demand).
+        ``grade``: the road's grade angle under the car [rad], positive uphill
+        (:mod:`tire_eucb.simulation.road`). Called once per step: the delivered force is a
+        state (it starts at the first demand).
         """
         v, s = self.vehicle, self.settings
         demand = (
             v.mass * acceleration - float(aerodynamic_drag(v, state.vx)) + self.chassis.rolling_resistance * v.weight
-        )
+        ) + v.weight * math.sin(grade)
         lag = -math.expm1(-self.chassis.dt / s.actuator_lag)
         force = demand if self._force is None else self._force + lag * (demand - self._force)
         self._force = force

@@ -2,7 +2,15 @@
 
 :func:`simulate` integrates the plant (:mod:`.vehicle_dynamics`) with the driver
 (:mod:`.driver`) through a scenario (:mod:`.scenarios`), samples the sensors
-(:mod:`.sensors`) and keeps the truth at :data:`TRUTH_RATE`.
+(:mod:`.sensors`, or the real car's, :mod:`.real_car_sensors`) and keeps the truth at
+:data:`TRUTH_RATE`.
+
+With the real-car sensors the car also differs from its files: its wheels roll on radii
+drawn around the vehicle file's and its tyre is the Magic Formula file with the slip
+stiffnesses scaled (:class:`~.real_car_sensors.RealCarErrors`, kept in the result); the
+estimator's files (:mod:`.estimator_files`) are still made from the vehicle file and the
+unscaled tyre, as a user would make them. The ideal sensors leave the run as it was before
+the real-car model existed, to the bit.
 
 Truth friction: wheel i on road friction mu_i gets the Magic Formula scales
 ``mu_i / mu_ref`` (:mod:`.truth_tire`, mu_ref from the identified EUCB tyre). The
@@ -32,10 +40,13 @@ from tire_eucb.package_files import shipped_file
 from tire_eucb.pipeline.inputs import PipelineInput
 from tire_eucb.simulation.driver import Driver
 from tire_eucb.simulation.estimator_files import SHIPPED_TIRE, identify_eucb, nominal_load, write_identified_tire
+from tire_eucb.simulation.imu_model import AttitudeRecord
+from tire_eucb.simulation.real_car_sensors import RealCarErrors, RealCarSensors, draw_errors, sample_real_car
+from tire_eucb.simulation.road import FLAT
 from tire_eucb.simulation.scenarios import Scenario
 from tire_eucb.simulation.sensors import MotionRecord, SensorSettings, sample_sensors
 from tire_eucb.simulation.truth_tire import TruthTire
-from tire_eucb.simulation.vehicle_dynamics import ChassisParameters, Plant, free_rolling_state
+from tire_eucb.simulation.vehicle_dynamics import ChassisParameters, Plant, body_attitude, free_rolling_state
 from tire_eucb.vehicle.parameters import VehicleParameters, load_vehicle
 from tire_eucb.vehicle.wheels import N_WHEELS
 
@@ -97,6 +108,14 @@ class TruthSeries:
     """Front road-wheel steer angle [rad]."""
     omega: FloatArray
     """Spin speeds [rad/s]."""
+    grade: FloatArray
+    """Road grade angle, positive uphill [rad] (:mod:`.road`)."""
+    bank: FloatArray
+    """Road bank angle, REP-103 roll, left side up positive [rad]."""
+    pitch: FloatArray
+    """Body pitch on the suspension, REP-103, nose down positive [rad]."""
+    roll: FloatArray
+    """Body roll on the suspension, REP-103, right side down positive [rad]."""
 
     def measurement(self, k: int) -> VehicleMeasurement:
         """The estimator's measurement at sample ``k`` with exact inputs (both front wheels at the truth's steer)."""
@@ -141,6 +160,9 @@ class SimulationResult:
     """Sensor messages sorted by stamp."""
     truth: TruthSeries
     """The truth."""
+    errors: RealCarErrors | None = None
+    """The real car's constant errors (radii, stiffness, mount, biases, steer offset); None with
+    the ideal sensors."""
 
 
 def default_vehicle() -> VehicleParameters:
@@ -166,7 +188,7 @@ def simulate(
     duration: float | None = None,
     vehicle: VehicleParameters | None = None,
     chassis: ChassisParameters | None = None,
-    sensors: SensorSettings | None = None,
+    sensors: SensorSettings | RealCarSensors | None = None,
 ) -> SimulationResult:
     """Run a scenario (module docstring).
 
@@ -184,8 +206,9 @@ def simulate(
         Default the shipped passenger car.
     chassis : ChassisParameters, optional
         Wheel inertia, relaxation lengths, step.
-    sensors : SensorSettings, optional
-        Rates and noise.
+    sensors : SensorSettings or RealCarSensors, optional
+        Rates and noise of the ideal sensors (default), or the real-car model
+        (:data:`~.real_car_sensors.REALISTIC_SENSORS`).
 
     Returns
     -------
@@ -203,29 +226,43 @@ def simulate(
     duration = scenario.duration if duration is None else duration
     if not duration >= MIN_DURATION:
         raise UsageError(f"simulated duration must be at least {MIN_DURATION} s, got {duration!r}")
-    plant = Plant(vehicle, TruthTire(mf), chassis)
+    rng = np.random.default_rng(seed)
+    real = sensors if isinstance(sensors, RealCarSensors) else None
+    errors = None if real is None else draw_errors(real, rng)
+    radius_scale = None if errors is None else errors.radius_scale
+    truth_tire = TruthTire(mf) if errors is None else TruthTire(mf, errors.stiffness_scale)
+    plant = Plant(vehicle, truth_tire, chassis, radius_scale)
     driver = Driver(vehicle, chassis)
-    state = free_rolling_state(vehicle, scenario.initial_speed)
+    state = free_rolling_state(vehicle, scenario.initial_speed, radius_scale)
     n = round(duration / chassis.dt) + 1
-    names = ("vx", "vy", "yaw_rate", "ax", "ay", "steer", "x", "y", "yaw")
-    series = {name: np.empty(n) for name in names}
+    names = ("vx", "vy", "yaw_rate", "ax", "ay", "steer", "x", "y", "yaw", "grade", "bank", "pitch", "roll")
+    series = {name: np.empty(n) for name in (*names, "az")}
     wheel_series = {name: np.empty((n, N_WHEELS)) for name in ("fx", "fy", "fz", "omega", "wheel_angle", "mu")}
     for k in range(n):
         t = k * chassis.dt
         mu = scenario.friction(t)
-        actuation = driver.actuation(state, scenario.path, scenario.acceleration(t, state.vx))
+        slope = FLAT if scenario.slope is None else scenario.slope(state.x)
+        pitch, roll = body_attitude(chassis, state.load_ax, state.load_ay)
+        actuation = driver.actuation(state, scenario.path, scenario.acceleration(t, state.vx), slope.grade)
         for name, value in (("vx", state.vx), ("vy", state.vy), ("yaw_rate", state.yaw_rate), ("x", state.x),
-                            ("y", state.y), ("yaw", state.yaw), ("steer", actuation.steer)):  # fmt: skip
+                            ("y", state.y), ("yaw", state.yaw), ("steer", actuation.steer), ("grade", slope.grade),
+                            ("bank", slope.bank), ("pitch", pitch), ("roll", roll)):  # fmt: skip
             series[name][k] = value
         wheel_series["omega"][k] = state.omega
         wheel_series["wheel_angle"][k] = state.wheel_angle
-        out = plant.step(state, actuation, mu / reference.mu_x, mu / reference.mu_y)
-        series["ax"][k], series["ay"][k] = out.ax, out.ay
+        out = plant.step(state, actuation, mu / reference.mu_x, mu / reference.mu_y, slope)
+        series["ax"][k], series["ay"][k], series["az"][k] = out.ax, out.ay, out.az
         wheel_series["fx"][k], wheel_series["fy"][k], wheel_series["fz"][k] = out.fx, out.fy, out.fz
         wheel_series["mu"][k] = mu
     record = MotionRecord(chassis.dt, series["vx"], series["vy"], series["yaw_rate"], series["ax"], series["ay"],
                           series["steer"], wheel_series["omega"], wheel_series["wheel_angle"])  # fmt: skip
-    samples = sample_sensors(record, sensors or SensorSettings(), np.random.default_rng(seed), EPOCH)
+    if real is None or errors is None:
+        ideal = sensors if isinstance(sensors, SensorSettings) else SensorSettings()
+        samples = sample_sensors(record, ideal, rng, EPOCH)
+    else:
+        attitude = AttitudeRecord(series["az"], series["grade"], series["bank"], series["pitch"], series["roll"],
+                                  series["yaw"])  # fmt: skip
+        samples = sample_real_car(record, attitude, real, errors, rng, EPOCH)
     every = round(1.0 / (TRUTH_RATE * chassis.dt))
     pick = np.arange(0, n, every)
     fz, mu = wheel_series["fz"][pick], wheel_series["mu"][pick]
@@ -242,4 +279,4 @@ def simulate(
         omega=wheel_series["omega"][pick],
         **{name: series[name][pick] for name in names},
     )
-    return SimulationResult(scenario, duration, seed, vehicle, mf, reference, EPOCH, tuple(samples), truth)
+    return SimulationResult(scenario, duration, seed, vehicle, mf, reference, EPOCH, tuple(samples), truth, errors)

@@ -24,6 +24,21 @@ scaled so that an estimator with the matching EUCB tyre file should read exactly
   changes: 0.1 m/s^2 lateral, 0.16 m/s^2 longitudinal, utilisation below 0.05: no
   excitation; mu 0.9.
 
+Scenarios for the real-car model (``--sensors realistic``; they run with the ideal sensors
+too), on roads with grade and banked curves (:mod:`.road`):
+
+- ``dry_cruise``, the false-alarm case: 90 s on a dry road (mu 0.95) over curves of 350-500 m
+  radius banked 3 deg at 400 m (2.4-3.4 deg), a grade of +-4 % (700 m wavelength), two lane
+  changes (3.5 m over 80 m) and speed changes between 22 and 30 m/s at up to 1.6 m/s^2
+  (:data:`DRY_CRUISE_SPEED`): lateral acceleration up to about 2.5 m/s^2, a utilisation of
+  the tyres mostly 0.05-0.35. A friction estimator must never report low friction here.
+- ``mixed_drive``: 45 s at 25 m/s, dry (0.95) through a banked left curve, then from
+  :data:`MIXED_WET_TIME` a wet road (0.5): a lane change on it, and at
+  :data:`MIXED_BRAKE_TIME` braking at a 6 m/s^2 demand for 3 s, more than the wet road gives
+  (the ABS cycles), back to 22 m/s at 1 m/s^2; grade +-2 %.
+- ``mixed_drive_split``: as ``mixed_drive`` but the wet part only under the left wheels
+  (the right stay at 0.95): split-friction braking, the case of per-side estimation.
+
 ISO 3888-1 (1999) centre line, from the gate entry: 15 m straight, 30 m lateral
 transition of 3.5 m (the lane offset), 25 m at the offset, 25 m transition back, 30 m
 straight; transitions are half-cosines. Drivers of the standard release the throttle
@@ -40,6 +55,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from tire_eucb.simulation.driver import Path, speed_hold
+from tire_eucb.simulation.road import LaneChange, Segment, Slope, curvature_road
 from tire_eucb.vehicle.parameters import GRAVITY
 from tire_eucb.vehicle.wheels import N_WHEELS, Wheel
 
@@ -58,6 +74,28 @@ wheels for seconds (a test of wheel spin, not of the estimator's reading of a ma
 
 LANE_OFFSET = 3.5
 """Lateral offset of the ISO 3888-1 lane [m]."""
+
+DRY_MU = 0.95
+"""Friction of the dry road of the realistic scenarios [-]."""
+
+WET_MU = 0.5
+"""Friction of the wet road of ``mixed_drive`` [-]."""
+
+BANK_PER_CURVATURE = 3.0 * math.pi / 180.0 * 400.0
+"""Bank per curvature of the realistic roads [rad m]: 3 deg in a curve of 400 m radius."""
+
+DRY_CRUISE_SPEED = ((0.0, 25.0), (8.0, 25.0), (11.1, 30.0), (30.0, 30.0), (35.0, 23.0), (45.0, 23.0),
+                    (48.0, 27.5), (62.0, 27.5), (66.0, 22.5), (76.0, 22.5), (79.0, 26.0), (90.0, 26.0))  # fmt: skip
+"""Target speed of ``dry_cruise``, (t [s], v [m/s]) knots, linear between: ramps of 1.2-1.6 m/s^2."""
+
+MIXED_WET_TIME = 15.0
+"""Time from which ``mixed_drive`` is wet [s]."""
+
+MIXED_BRAKE_TIME = 27.0
+"""Start of the 3 s of ABS braking of ``mixed_drive`` [s]."""
+
+MIXED_BRAKING = 6.0
+"""Deceleration demand of that braking [m/s^2]: more than the wet road's 0.5 g."""
 
 
 @dataclass(frozen=True)
@@ -80,6 +118,8 @@ class Scenario:
     """Road friction per wheel (FL, FR, RL, RR) at t [s], shape (4,)."""
     step_time: float | None = None
     """Time of a friction step [s], if the scenario has one."""
+    slope: Slope | None = None
+    """Grade and bank at the ground-frame X (:mod:`.road`); None: a level road."""
 
 
 def _uniform(mu: float) -> Callable[[float], FloatArray]:
@@ -165,6 +205,74 @@ def _straight_braking(name: str, road: str, friction: Callable[[float], FloatArr
     )
 
 
+def _percent_grade(percent: float, wavelength: float) -> Callable[[FloatArray], FloatArray]:
+    """Grade angle ``atan(p/100 sin(2 pi s / wavelength))`` at arc lengths s [rad]."""
+    return lambda s: np.arctan(0.01 * percent * np.sin(2.0 * np.pi * s / wavelength))
+
+
+def _dry_cruise() -> Scenario:
+    road = curvature_road(
+        [Segment(150.0), Segment(250.0, 1.0 / 450.0), Segment(150.0), Segment(300.0, -1.0 / 400.0),
+         Segment(250.0), Segment(250.0, 1.0 / 350.0), Segment(150.0), Segment(250.0, -1.0 / 500.0),
+         Segment(1000.0)],
+        transition=60.0,
+        grade=_percent_grade(4.0, 700.0),
+        bank_per_curvature=BANK_PER_CURVATURE,
+        lane_changes=[LaneChange(1000.0, 80.0, LANE_OFFSET), LaneChange(1950.0, 80.0, -LANE_OFFSET)],
+    )  # fmt: skip
+    knots_t, knots_v = np.array(DRY_CRUISE_SPEED).T
+    return Scenario(
+        name="dry_cruise",
+        description="90 s dry (mu 0.95): +-4 % grade, banked curves, two lane changes, up to 1.6 m/s^2",
+        duration=90.0,
+        initial_speed=25.0,
+        path=road.path,
+        acceleration=speed_hold(lambda t: float(np.interp(t, knots_t, knots_v))),
+        friction=_uniform(DRY_MU),
+        slope=road.slope,
+    )
+
+
+def _mixed_acceleration(t: float, vx: float) -> float:
+    if t < MIXED_BRAKE_TIME:
+        return 25.0 - vx
+    if t < MIXED_BRAKE_TIME + 3.0:
+        return -MIXED_BRAKING
+    return min(10.0 + 1.0 * (t - MIXED_BRAKE_TIME - 3.0), 22.0) - vx
+
+
+def _dry_then_wet(wet: FloatArray) -> Callable[[float], FloatArray]:
+    dry = np.full(N_WHEELS, DRY_MU)
+    return lambda t: dry if t < MIXED_WET_TIME else wet
+
+
+def _mixed_drive(name: str, wet: FloatArray, where: str) -> Scenario:
+    road = curvature_road(
+        [Segment(100.0), Segment(200.0, 1.0 / 350.0), Segment(1100.0)],
+        transition=50.0,
+        grade=_percent_grade(2.0, 600.0),
+        bank_per_curvature=BANK_PER_CURVATURE,
+        lane_changes=[LaneChange(480.0, 80.0, LANE_OFFSET)],
+    )
+    return Scenario(
+        name=name,
+        description=f"25 m/s dry (0.95) curve, then {where} wet (0.5): lane change, ABS braking at 6 m/s^2",
+        duration=45.0,
+        initial_speed=25.0,
+        path=road.path,
+        acceleration=_mixed_acceleration,
+        friction=_dry_then_wet(wet),
+        step_time=MIXED_WET_TIME,
+        slope=road.slope,
+    )
+
+
+def _left_wet() -> FloatArray:
+    mu = np.full(N_WHEELS, DRY_MU)
+    mu[[Wheel.FL, Wheel.RL]] = WET_MU
+    return mu
+
+
 SCENARIOS: dict[str, Scenario] = {
     s.name: s
     for s in (
@@ -191,6 +299,9 @@ SCENARIOS: dict[str, Scenario] = {
             acceleration=speed_hold(_cruise_speed),
             friction=_uniform(0.9),
         ),
+        _dry_cruise(),
+        _mixed_drive("mixed_drive", np.full(N_WHEELS, WET_MU), "all"),
+        _mixed_drive("mixed_drive_split", _left_wet(), "the left wheels"),
     )
 }
 """The scenarios by name."""

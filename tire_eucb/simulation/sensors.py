@@ -94,20 +94,20 @@ class MotionRecord:
         return len(self.vx)
 
 
-def _ticks(record: MotionRecord, rate: float) -> NDArray[np.intp]:
+def tick_indices(record: MotionRecord, rate: float) -> NDArray[np.intp]:
     """Indices of the samples at ``rate``: every ``1/(rate dt)``-th step, the first one period in."""
     every = round(1.0 / (rate * record.dt))
     return np.arange(every, record.n, every)
 
 
-def _period_mean(values: FloatArray, ticks: NDArray[np.intp], every: int) -> FloatArray:
+def period_mean(values: FloatArray, ticks: NDArray[np.intp], every: int) -> FloatArray:
     """Mean of ``values[k - every + 1 .. k]`` for each tick k (integrate-and-dump)."""
     cumulative = np.concatenate([np.zeros((1, *values.shape[1:])), np.cumsum(values, axis=0)])
     means: FloatArray = (cumulative[ticks + 1] - cumulative[ticks + 1 - every]) / every
     return means
 
 
-def _gauss_markov(rng: np.random.Generator, n: int, std: float, correlation_samples: float) -> FloatArray:
+def gauss_markov(rng: np.random.Generator, n: int, std: float, correlation_samples: float) -> FloatArray:
     """N samples of a stationary first-order Gauss-Markov process of standard deviation ``std``.
 
     ``e[k+1] = phi e[k] + sqrt(1 - phi^2) std N(0, 1)``, ``phi = exp(-1/correlation_samples)``,
@@ -147,7 +147,7 @@ def sample_sensors(
     gyro_bias = rng.normal(0.0, s.gyro_bias_std)
     samples: list[PipelineInput] = []
 
-    ticks = _ticks(record, s.wheel_rate)
+    ticks = tick_indices(record, s.wheel_rate)
     speed = record.omega[ticks] + rng.normal(0.0, s.wheel_speed_std, (ticks.size, record.omega.shape[1]))
     steer = record.steer[ticks, None] + steer_bias + rng.normal(0.0, s.steer_std, (ticks.size, 2))
     steer_rate = np.gradient(record.steer, dt)[ticks]
@@ -159,18 +159,18 @@ def sample_sensors(
             JointStateInput(epoch + k * dt, names, tuple(map(float, positions)), tuple(map(float, velocities)))
         )
 
-    ticks = _ticks(record, s.imu_rate)
+    ticks = tick_indices(record, s.imu_rate)
     every = round(1.0 / (s.imu_rate * dt))
-    ax = _period_mean(record.ax, ticks, every) + accel_bias[0] + rng.normal(0.0, s.accel_std, ticks.size)
-    ay = _period_mean(record.ay, ticks, every) + accel_bias[1] + rng.normal(0.0, s.accel_std, ticks.size)
-    gyro = _period_mean(record.yaw_rate, ticks, every) + gyro_bias + rng.normal(0.0, s.gyro_std, ticks.size)
+    ax = period_mean(record.ax, ticks, every) + accel_bias[0] + rng.normal(0.0, s.accel_std, ticks.size)
+    ay = period_mean(record.ay, ticks, every) + accel_bias[1] + rng.normal(0.0, s.accel_std, ticks.size)
+    gyro = period_mean(record.yaw_rate, ticks, every) + gyro_bias + rng.normal(0.0, s.gyro_std, ticks.size)
     samples += [
         ImuInput(epoch + k * dt, float(a), float(b), float(g)) for k, a, b, g in zip(ticks, ax, ay, gyro, strict=True)
     ]
 
-    ticks = _ticks(record, s.odom_rate)
-    vx = record.vx[ticks] + _gauss_markov(rng, ticks.size, s.velocity_std, s.velocity_correlation * s.odom_rate)
-    vy = record.vy[ticks] + _gauss_markov(rng, ticks.size, s.velocity_std, s.velocity_correlation * s.odom_rate)
+    ticks = tick_indices(record, s.odom_rate)
+    vx = record.vx[ticks] + gauss_markov(rng, ticks.size, s.velocity_std, s.velocity_correlation * s.odom_rate)
+    vy = record.vy[ticks] + gauss_markov(rng, ticks.size, s.velocity_std, s.velocity_correlation * s.odom_rate)
     vx = vx + rng.normal(0.0, s.velocity_white_std, ticks.size)
     vy = vy + rng.normal(0.0, s.velocity_white_std, ticks.size)
     yaw_rate = record.yaw_rate[ticks] + rng.normal(0.0, s.odom_yaw_rate_std, ticks.size)

@@ -31,6 +31,12 @@ either force at the small slips of a wet road, and the shipped MF 6.1 tyre at la
 (3 % on the test road): a tyre with more grip in combined slip than the road has. The
 scaling is per wheel, so split friction needs no second tyre; lambda > 0.
 
+A real tyre's slip stiffnesses are not those of its file (pressure, wear and temperature move
+them by tens of percent), so the true tyre may be made stiffer or softer than the file the
+estimator's tyre is identified from: ``stiffness_scale`` multiplies the file's LKX and LKY, the
+scaling factors of K_xk (4.E15) and K_ya (4.E25). The peaks D stay (and with them the friction),
+B = K / (C D) follows, so the curve keeps its peak and changes its slope.
+
 The equations are those of :mod:`tire_eucb.models.magic_formula` (MFeval 4.3,
 useMode 111), evaluated through its stage functions with the scales as arrays,
 one entry per wheel, so that one call serves four wheels on different surfaces.
@@ -60,11 +66,17 @@ class TruthTire:
     ----------
     tire : MagicFormulaTire
         The unscaled tyre (its own LMUX, LMUY are multiplied by the scales).
+    stiffness_scale : float
+        Multiplies the file's LKX and LKY (module docstring); default 1, the file's tyre.
     """
 
-    def __init__(self, tire: MagicFormulaTire) -> None:
+    def __init__(self, tire: MagicFormulaTire, stiffness_scale: float = 1.0) -> None:
         self.tire = tire
-        self._coefficients: Mapping[str, float] = dict(tire.resolved)
+        self.stiffness_scale = stiffness_scale
+        coefficients = dict(tire.resolved)
+        coefficients["LKX"] *= stiffness_scale
+        coefficients["LKY"] *= stiffness_scale
+        self._coefficients: Mapping[str, float] = coefficients
         self._mf52 = tire.is_mf52
 
     def forces(

@@ -2,10 +2,16 @@
 
 Equations (REP-103 body frame, CG reference; Gillespie 1992 ch. 6, Pacejka 2012 ch. 1):
 
-- body, with ``F``, ``M_z`` the tyre forces summed at the CG
-  (:func:`tire_eucb.vehicle.forces.body_forces`) and the aerodynamic drag ``F_d``:
-  ``m (dv_x/dt - r v_y) = F_x + F_d``, ``m (dv_y/dt + r v_x) = F_y``, ``I_z dr/dt = M_z``;
-  the accelerometer at the CG reads the specific force ``((F_x + F_d)/m, F_y/m)``;
+- body, in the road plane, with ``F``, ``M_z`` the tyre forces summed at the CG
+  (:func:`tire_eucb.vehicle.forces.body_forces`), the aerodynamic drag ``F_d`` and gravity
+  in the road frame ``g_r`` (:func:`tire_eucb.simulation.road.gravity_in_road`: grade
+  theta positive uphill, bank phi REP-103 roll, left side up):
+  ``m (dv_x/dt - r v_y) = F_x + F_d + m g_r,x``, ``g_r,x = -g sin theta``;
+  ``m (dv_y/dt + r v_x) = F_y + m g_r,y``, ``g_r,y = -g cos theta sin phi``; ``I_z dr/dt = M_z``.
+  So at constant speed up a grade the tyres carry ``m g sin theta`` (plus drag and rolling
+  resistance). An accelerometer at the CG aligned with the road reads the specific force
+  (REP-145: acceleration minus gravity) ``((F_x + F_d)/m, F_y/m, g cos theta cos phi)``;
+  on a level road the plant is what it was before grade and bank were added, to the bit;
 - pose in the ground frame: ``dX/dt = v_x cos(psi) - v_y sin(psi)``,
   ``dY/dt = v_x sin(psi) + v_y cos(psi)``, ``dpsi/dt = r``;
 - wheel spin ``J dOmega/dt = T_drive - T_brake sign(Omega) - R_e F_x - f_r F_z R_e sign(Omega)``
@@ -19,7 +25,14 @@ Equations (REP-103 body frame, CG reference; Gillespie 1992 ch. 6, Pacejka 2012 
 - vertical loads, quasi-static (:func:`tire_eucb.vehicle.loads.wheel_loads`) at the
   specific force passed through a first-order lag of ``load_lag`` (body pitch and roll do
   not follow the accelerations instantly; this also breaks the algebraic loop
-  force -> acceleration -> load -> force).
+  force -> acceleration -> load -> force). On grade and bank the weight normal to the road
+  is ``c m g``, ``c = cos theta cos phi``; the loads are homogeneous of degree one in the
+  weight and the transfer moments, so they are ``c wheel_loads(a_x / c, a_y / c)``;
+- body pitch and roll on the suspension (:func:`body_attitude`), from the same lagged specific
+  force: ``pitch = -K_pitch a_x / g`` (nose down when braking, REP-103 pitch positive),
+  ``roll = K_roll a_y / g`` (a left turn rolls the body to the right, REP-103 roll positive),
+  with the gradients of :class:`ChassisParameters` (Gillespie 1992). They move no load (the
+  load transfer above is the rigid-body one) and turn the IMU with the body (:mod:`.imu_model`).
 
 Integration: fixed step, semi-implicit Euler (forces from the state at the start of the
 step; spins and velocities first, then pose and the slips from the updated spins and
@@ -33,15 +46,17 @@ stop a wheel but never reverse it (Coulomb friction: it removes at most the spin
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 
 import numpy as np
 from numpy.typing import NDArray
 
+from tire_eucb.simulation.road import FLAT, RoadSlope, gravity_in_road
 from tire_eucb.simulation.truth_tire import TruthTire
 from tire_eucb.vehicle.forces import aerodynamic_drag, body_forces
 from tire_eucb.vehicle.loads import wheel_loads
-from tire_eucb.vehicle.parameters import VehicleParameters
+from tire_eucb.vehicle.parameters import GRAVITY, VehicleParameters
 from tire_eucb.vehicle.wheels import N_WHEELS, steer_angles, wheel_centre_velocities
 
 FloatArray = NDArray[np.float64]
@@ -62,6 +77,12 @@ class ChassisParameters:
     """Rolling resistance coefficient f_r [-] on asphalt (Gillespie 1992 ch. 4: 0.01-0.015)."""
     load_lag: float = 0.05
     """Time constant of the load transfer behind the accelerations [s] (body roll and pitch)."""
+    pitch_gradient: float = 2.0 * math.pi / 180.0
+    """Body pitch per g of longitudinal acceleration [rad/g]: 1 deg at 0.5 g; Gillespie 1992 ch. 9
+    (brake dive and acceleration squat of passenger cars with anti-dive geometry, 1-2 deg/g)."""
+    roll_gradient: float = 4.0 * math.pi / 180.0
+    """Body roll per g of lateral acceleration [rad/g]: Gillespie 1992 ch. 8 (roll gradients of
+    passenger cars 3-7 deg/g)."""
     dt: float = 1e-3
     """Integration step [s]."""
 
@@ -122,13 +143,37 @@ class PlantOutput:
     """Longitudinal specific force at the CG [m/s^2] (what an accelerometer reads)."""
     ay: float
     """Lateral specific force at the CG [m/s^2]."""
+    az: float
+    """Specific force normal to the road, ``g cos theta cos phi`` [m/s^2]."""
     yaw_acceleration: float
     """dr/dt [rad/s^2]."""
 
 
-def free_rolling_state(vehicle: VehicleParameters, speed: float) -> PlantState:
-    """Straight running at ``speed`` [m/s] with the wheels rolling freely (``Omega = v / R_e``)."""
-    return PlantState(vx=speed, omega=np.full(N_WHEELS, speed) / vehicle.wheel_radii())
+def free_rolling_state(vehicle: VehicleParameters, speed: float, radius_scale: FloatArray | None = None) -> PlantState:
+    """Straight running at ``speed`` [m/s] with the wheels rolling freely (``Omega = v / R_e``).
+
+    ``radius_scale``: the wheels' true rolling radii over the vehicle's, shape (4,) (:class:`Plant`).
+    """
+    radius = vehicle.wheel_radii() if radius_scale is None else vehicle.wheel_radii() * radius_scale
+    return PlantState(vx=speed, omega=np.full(N_WHEELS, speed) / radius)
+
+
+def body_attitude(chassis: ChassisParameters, ax: float, ay: float) -> tuple[float, float]:
+    """Pitch and roll of the body on its suspension relative to the road [rad] (module docstring).
+
+    Parameters
+    ----------
+    chassis : ChassisParameters
+        The pitch and roll gradients.
+    ax, ay : float
+        The (lagged) specific force in the road plane [m/s^2].
+
+    Returns
+    -------
+    pitch, roll : float
+        REP-103 angles: pitch positive nose down, roll positive right side down.
+    """
+    return -chassis.pitch_gradient * ax / GRAVITY, chassis.roll_gradient * ay / GRAVITY
 
 
 class Plant:
@@ -142,15 +187,32 @@ class Plant:
         The tyre of all four wheels.
     chassis : ChassisParameters, optional
         Wheel inertia, relaxation lengths, rolling resistance, load lag, step.
+    radius_scale : ndarray, optional
+        The wheels' true rolling radii over the vehicle's ``wheel_radii()``, shape (4,): a real
+        car's wheels roll on radii that its vehicle file knows only to about 1 %
+        (:mod:`.real_car_sensors`); default 1.
     """
 
-    def __init__(self, vehicle: VehicleParameters, tire: TruthTire, chassis: ChassisParameters | None = None) -> None:
+    def __init__(
+        self,
+        vehicle: VehicleParameters,
+        tire: TruthTire,
+        chassis: ChassisParameters | None = None,
+        radius_scale: FloatArray | None = None,
+    ) -> None:
         self.vehicle = vehicle
         self.tire = tire
         self.chassis = chassis or ChassisParameters()
-        self._radius = vehicle.wheel_radii()
+        self._radius = vehicle.wheel_radii() if radius_scale is None else vehicle.wheel_radii() * radius_scale
 
-    def step(self, state: PlantState, actuation: Actuation, scale_x: FloatArray, scale_y: FloatArray) -> PlantOutput:
+    def step(
+        self,
+        state: PlantState,
+        actuation: Actuation,
+        scale_x: FloatArray,
+        scale_y: FloatArray,
+        slope: RoadSlope = FLAT,
+    ) -> PlantOutput:
         """Advance ``state`` in place by one step ``chassis.dt``.
 
         Parameters
@@ -161,6 +223,8 @@ class Plant:
             Steer, drive and brake torques, held over the step.
         scale_x, scale_y : ndarray
             Friction scales of the wheels' Magic Formula (:mod:`.truth_tire`), shape (4,).
+        slope : RoadSlope
+            Grade and bank under the car, held over the step; default level.
 
         Returns
         -------
@@ -170,7 +234,9 @@ class Plant:
         v, ch, s = self.vehicle, self.chassis, state
         dt = ch.dt
         steer = steer_angles(actuation.steer, actuation.steer)
-        fz = wheel_loads(v, s.load_ax, s.load_ay)
+        gx, gy, gz = gravity_in_road(slope)
+        normal = -gz / GRAVITY  # cos theta cos phi
+        fz = normal * wheel_loads(v, s.load_ax / normal, s.load_ay / normal)
         vcx, _ = wheel_centre_velocities(v, s.vx, s.vy, s.yaw_rate, steer)
         fx, fy = self.tire.forces(s.kappa, np.arctan(s.tan_alpha), fz, vcx, scale_x, scale_y)
         total = body_forces(v, fx, fy, steer)
@@ -188,7 +254,7 @@ class Plant:
         s.x += dt * (s.vx * cos_yaw - s.vy * sin_yaw)
         s.y += dt * (s.vx * sin_yaw + s.vy * cos_yaw)
         s.yaw += dt * s.yaw_rate
-        s.vx, s.vy = s.vx + dt * (ax + s.yaw_rate * s.vy), s.vy + dt * (ay - s.yaw_rate * s.vx)
+        s.vx, s.vy = s.vx + dt * (ax + gx + s.yaw_rate * s.vy), s.vy + dt * (ay + gy - s.yaw_rate * s.vx)
         s.yaw_rate += dt * yaw_acceleration
         s.wheel_angle = s.wheel_angle + dt * omega
         s.omega = omega
@@ -199,7 +265,7 @@ class Plant:
         lag = -np.expm1(-dt / ch.load_lag)
         s.load_ax += lag * (ax - s.load_ax)
         s.load_ay += lag * (ay - s.load_ay)
-        return PlantOutput(fx=fx, fy=fy, fz=fz, ax=ax, ay=ay, yaw_acceleration=yaw_acceleration)
+        return PlantOutput(fx=fx, fy=fy, fz=fz, ax=ax, ay=ay, az=-gz, yaw_acceleration=yaw_acceleration)
 
 
 def _relax(q: FloatArray, drive: FloatArray, vcx: FloatArray, sigma: float, dt: float) -> FloatArray:
