@@ -118,9 +118,10 @@ def curvature_road(
         Bank angle per curvature [rad m]: the bank is ``-bank_per_curvature kappa``, so a curve
         to the left (kappa > 0) is higher on its right, outer side (phi < 0).
     lane_changes : sequence of LaneChange
-        Half-cosine lane changes, ``Y = A (1 - cos(pi u)) / 2`` over ``u`` in [0, 1]: added as the
-        curvature ``A/2 (pi/L)^2 cos(pi u)`` (small angles), which returns the heading to where it
-        was; they do not bank the road.
+        Lane changes of continuous curvature, ``Y = A (u - sin(2 pi u) / (2 pi))`` over
+        ``u = (s - start) / L`` in [0, 1]: added as the curvature ``(2 pi A / L^2) sin(2 pi u)``
+        (small angles), which returns the heading to where it was; the peak lateral acceleration
+        at speed v is ``2 pi A v^2 / L^2``. They do not bank the road.
     step : float
         Arc-length step of the tabulated centre line [m].
 
@@ -143,7 +144,7 @@ def curvature_road(
     for change in lane_changes:
         u = (s - change.start) / change.length
         inside = (u >= 0.0) & (u <= 1.0)
-        curvature[inside] += 0.5 * change.offset * (np.pi / change.length) ** 2 * np.cos(np.pi * u[inside])
+        curvature[inside] += 2.0 * np.pi * change.offset / change.length**2 * np.sin(2.0 * np.pi * u[inside])
     heading = np.concatenate([[0.0], np.cumsum(0.5 * (curvature[1:] + curvature[:-1]) * step)])
     x = np.concatenate([[0.0], np.cumsum(0.5 * (np.cos(heading[1:]) + np.cos(heading[:-1])) * step)])
     y = np.concatenate([[0.0], np.cumsum(0.5 * (np.sin(heading[1:]) + np.sin(heading[:-1])) * step)])

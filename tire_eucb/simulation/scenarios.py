@@ -29,7 +29,7 @@ too), on roads with grade and banked curves (:mod:`.road`):
 
 - ``dry_cruise``, the false-alarm case: 90 s on a dry road (mu 0.95) over curves of 350-500 m
   radius banked 3 deg at 400 m (2.4-3.4 deg), a grade of +-4 % (700 m wavelength), two lane
-  changes (3.5 m over 80 m) and speed changes between 22 and 30 m/s at up to 1.6 m/s^2
+  changes (3.5 m over 100 m, 1.4-2 m/s^2) and speed changes between 22 and 30 m/s at up to 1.6 m/s^2
   (:data:`DRY_CRUISE_SPEED`): lateral acceleration up to about 2.5 m/s^2, a utilisation of
   the tyres mostly 0.05-0.35. A friction estimator must never report low friction here.
 - ``mixed_drive``: 45 s at 25 m/s, dry (0.95) through a banked left curve, then from
@@ -218,7 +218,7 @@ def _dry_cruise() -> Scenario:
         transition=60.0,
         grade=_percent_grade(4.0, 700.0),
         bank_per_curvature=BANK_PER_CURVATURE,
-        lane_changes=[LaneChange(1000.0, 80.0, LANE_OFFSET), LaneChange(1950.0, 80.0, -LANE_OFFSET)],
+        lane_changes=[LaneChange(1000.0, 100.0, LANE_OFFSET), LaneChange(1950.0, 100.0, -LANE_OFFSET)],
     )  # fmt: skip
     knots_t, knots_v = np.array(DRY_CRUISE_SPEED).T
     return Scenario(
@@ -252,7 +252,7 @@ def _mixed_drive(name: str, wet: FloatArray, where: str) -> Scenario:
         transition=50.0,
         grade=_percent_grade(2.0, 600.0),
         bank_per_curvature=BANK_PER_CURVATURE,
-        lane_changes=[LaneChange(480.0, 80.0, LANE_OFFSET)],
+        lane_changes=[LaneChange(480.0, 100.0, LANE_OFFSET)],
     )
     return Scenario(
         name=name,
