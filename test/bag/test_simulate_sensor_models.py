@@ -54,6 +54,10 @@ def realistic(tmp_path_factory) -> Path:
 
 def test_the_realistic_bag_carries_the_mount_in_tf_static_and_the_imu_in_its_frame(realistic):
     messages = _messages(realistic)
+    with AnyReader([realistic]) as reader:
+        (connection,) = [c for c in reader.connections if c.topic == "/tf_static"]
+        (qos,) = connection.ext.offered_qos_profiles
+    assert qos.durability.name == "TRANSIENT_LOCAL" and qos.reliability.name == "RELIABLE" and qos.depth == 1
     (tf,) = messages["/tf_static"]
     (transform,) = tf.transforms
     assert transform.header.frame_id == "base_link" and transform.child_frame_id == "imu_link"

@@ -15,7 +15,8 @@ stamped, and in the order a node should take one instant's messages):
   sensor gives one (else ``orientation_covariance[0] = -1``);
 - ``/tf_static`` (tf2_msgs/TFMessage), once at the start, with the real-car sensors unless told
   not to (the "mount unknown" case): base_link -> imu_link, the true mount rotation, the IMU at the
-  origin of base_link;
+  origin of base_link; recorded with tf2's latched QoS (transient local, reliable, depth 1), so that
+  ``ros2 bag play`` gives it to late subscribers;
 - ``/truth/friction`` (geometry_msgs/Vector3Stamped), 100 Hz: x = mu_x, y = mu_y of the
   vehicle (:mod:`tire_eucb.simulation.run`: the load-weighted mean over the wheels);
 - ``/truth/tire_forces/fl`` ... ``/rr`` (geometry_msgs/WrenchStamped), 100 Hz, frame
@@ -66,6 +67,7 @@ def write_simulation_bag(result: SimulationResult, path: str | Path, tf_static: 
         if result.errors is not None and tf_static:
             x, y, z, w = result.errors.mount.as_quat()
             message = tf_message(result.epoch, BASE_FRAME, IMU_FRAME, (0.0, 0.0, 0.0), (x, y, z, w))
+            bag.latch("/tf_static")
             bag.write("/tf_static", TF_MESSAGE, stamp_ns(result.epoch), message)
         for sample in result.samples:
             t = sample.stamp

@@ -26,7 +26,15 @@ from pathlib import Path
 from types import TracebackType
 from typing import Final
 
-from rosbags.interfaces import Connection
+from rosbags.interfaces import (
+    Connection,
+    Qos,
+    QosDurability,
+    QosHistory,
+    QosLiveliness,
+    QosReliability,
+    QosTime,
+)
 from rosbags.rosbag2 import StoragePlugin, Writer
 
 from tire_eucb.bag.messages import TYPESTORE
@@ -36,6 +44,23 @@ STORAGE = {"mcap": StoragePlugin.MCAP, "sqlite3": StoragePlugin.SQLITE3}
 
 BAG_VERSION: Final = 9
 """rosbag2 metadata version (Jazzy)."""
+
+_FOREVER = QosTime(sec=9223372036, nsec=854775807)
+"""rmw's infinite duration, as rosbag2 records it."""
+
+LATCHED_QOS = Qos(
+    history=QosHistory.KEEP_LAST,
+    depth=1,
+    reliability=QosReliability.RELIABLE,
+    durability=QosDurability.TRANSIENT_LOCAL,
+    deadline=_FOREVER,
+    lifespan=_FOREVER,
+    liveliness=QosLiveliness.AUTOMATIC,
+    liveliness_lease_duration=_FOREVER,
+    avoid_ros_namespace_conventions=False,
+)
+"""The QoS tf2's static broadcaster offers on /tf_static (reliable, transient local, depth 1): recorded with
+the topic so that ``ros2 bag play`` republishes it latched and late subscribers still get it."""
 
 
 class BagWriter:
@@ -54,6 +79,7 @@ class BagWriter:
         self.storage = STORAGE[storage]
         self._pending: list[tuple[int, int, str, bytes]] = []
         self._types: dict[str, str] = {}
+        self._latched: set[str] = set()
 
     def __enter__(self) -> BagWriter:
         return self
@@ -62,6 +88,10 @@ class BagWriter:
         self, kind: type[BaseException] | None, error: BaseException | None, trace: TracebackType | None
     ) -> None:
         self.close()
+
+    def latch(self, topic: str) -> None:
+        """Record ``topic`` with :data:`LATCHED_QOS` (a /tf_static)."""
+        self._latched.add(topic)
 
     def write(self, topic: str, msgtype: str, timestamp_ns: int, message: object) -> None:
         """Add one message.
@@ -95,12 +125,18 @@ class BagWriter:
             return
         with Writer(self.path, version=BAG_VERSION, storage_plugin=self.storage) as writer:
             connections = {
-                topic: writer.add_connection(topic, msgtype, typestore=TYPESTORE)
+                topic: writer.add_connection(
+                    topic,
+                    msgtype,
+                    typestore=TYPESTORE,
+                    offered_qos_profiles=[LATCHED_QOS] if topic in self._latched else [],
+                )
                 for topic, msgtype in self._types.items()
             }
             for timestamp, _, topic, data in sorted(pending):
                 writer.write(connections[topic], timestamp, data)
         self._types = {}
+        self._latched = set()
 
 
 class McapFileWriter:
