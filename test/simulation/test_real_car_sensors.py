@@ -106,6 +106,7 @@ def test_can_wheel_speeds_are_irregular_at_80_to_100_hz_quantised_and_offset_in_
     assert 80.0 <= 1.0 / intervals.mean() <= 100.0
     assert 80.0 <= 1.0 / np.median(intervals) <= 100.0
     assert intervals.std() > 0.001  # jittered, not a clock
+    assert intervals.min() >= 0.25e-3 - 1e-12  # in order, one frame time apart at least
     lost = np.sum(intervals > 1.5 * settings.wheel_period) / len(messages)
     assert lost == pytest.approx(settings.wheel_drop_probability, abs=0.005)
     speeds = np.array([m.velocities[:4] for m in messages])

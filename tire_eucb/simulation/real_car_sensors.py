@@ -59,6 +59,10 @@ CAN_SPEED_RESOLUTION = 0.03125 / 3.6
 ``WHL_SPD11`` signals of Hyundai/Kia, scale 0.03125 km/h, in the openpilot DBC files; other makes
 use 0.01-0.05 km/h)."""
 
+CAN_FRAME_TIME = 0.25e-3
+"""Transmission time of one 8-byte CAN frame at 500 kbit/s [s]: frames of one ID arrive in order, at
+least this far apart."""
+
 NOMINAL_RADIUS = 0.31
 """Rolling radius that turns :data:`CAN_SPEED_RESOLUTION` into spin speed [m] (the shipped car's)."""
 
@@ -189,7 +193,9 @@ def can_instants(
 
     Measured every ``wheel_period`` (on the nearest fine step), a share ``wheel_drop_probability``
     lost, the rest stamped ``wheel_latency + N(0, wheel_jitter_std)`` later (never before the
-    measurement) and a share ``wheel_late_probability`` up to ``wheel_late_delay`` later still.
+    measurement) and a share ``wheel_late_probability`` up to ``wheel_late_delay`` later still; a
+    frame never overtakes the one before it (one CAN ID is queued in order), it arrives at least
+    :data:`CAN_FRAME_TIME` after it.
     """
     s = settings
     times = np.arange(s.wheel_period, (record.n - 1) * record.dt, s.wheel_period)
@@ -198,8 +204,10 @@ def can_instants(
     delay = np.maximum(s.wheel_latency + rng.normal(0.0, s.wheel_jitter_std, index.size), 0.0)
     late = rng.random(index.size) < s.wheel_late_probability
     delay += np.where(late, rng.uniform(0.0, s.wheel_late_delay, index.size), 0.0)
-    stamps = np.asarray(index * record.dt + delay, dtype=np.float64)
-    return index[kept], stamps[kept]
+    received = (index * record.dt + delay)[kept]
+    queue = np.arange(received.size) * CAN_FRAME_TIME
+    stamps = np.asarray(np.maximum.accumulate(received - queue) + queue, dtype=np.float64)
+    return index[kept], stamps
 
 
 def can_wheel_messages(
