@@ -151,7 +151,8 @@ class SimulationResult:
     vehicle: VehicleParameters
     """The simulated vehicle (also the estimator's)."""
     tire: MagicFormulaTire
-    """The true tyre, unscaled."""
+    """The tyre file's tyre, unscaled (with the real-car sensors the true tyre is it with its slip
+    stiffnesses scaled by ``errors.stiffness_scale``; the estimator's files are made from it)."""
     reference: BrushTire
     """The EUCB tyre identified from it: the estimator's tyre file; its mu_x, mu_y are the scale 1."""
     epoch: float

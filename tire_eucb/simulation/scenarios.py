@@ -30,8 +30,10 @@ too), on roads with grade and banked curves (:mod:`.road`):
 - ``dry_cruise``, the false-alarm case: 90 s on a dry road (mu 0.95) over curves of 350-500 m
   radius banked 3 deg at 400 m (2.4-3.4 deg), a grade of +-4 % (700 m wavelength), two lane
   changes (3.5 m over 100 m, 1.4-2 m/s^2) and speed changes between 22 and 30 m/s at up to 1.6 m/s^2
-  (:data:`DRY_CRUISE_SPEED`): lateral acceleration up to about 2.5 m/s^2, a utilisation of
-  the tyres mostly 0.05-0.35. A friction estimator must never report low friction here.
+  (:data:`DRY_CRUISE_SPEED`). Measured (seed 0): lateral specific force up to 2 m/s^2 (the
+  bank carries up to 0.5 m/s^2 more), longitudinal -1.3..1.8 m/s^2 with the grade; the
+  vehicle's mean utilisation ``|F| / (mu F_z)`` 0.02-0.30, 78 % of the time in 0.05-0.35, the
+  most loaded wheel's up to 0.5. A friction estimator must never report low friction here.
 - ``mixed_drive``: 45 s at 25 m/s, dry (0.95) through a banked left curve, then from
   :data:`MIXED_WET_TIME` a wet road (0.5): a lane change on it, and at
   :data:`MIXED_BRAKE_TIME` braking at a 6 m/s^2 demand for 3 s, more than the wet road gives
