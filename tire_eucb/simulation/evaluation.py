@@ -29,7 +29,8 @@ from __future__ import annotations
 
 import math
 import tempfile
-from dataclasses import dataclass
+from collections.abc import Mapping
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
@@ -65,6 +66,14 @@ class EstimateSeries:
     """Longitudinal friction estimate [-]."""
     mu_y: FloatArray
     """Lateral friction estimate [-]."""
+    std_x: FloatArray | None = None
+    """Standard deviation of the state ``mu_x`` comes from (the least of the mu_x states) [-]; None: not kept."""
+    std_y: FloatArray | None = None
+    """Standard deviation of the state ``mu_y`` comes from [-]; None: not kept."""
+    states: Mapping[str, FloatArray] = field(default_factory=dict)
+    """Every state of the filter by its name (friction and any other), after each step."""
+    state_stds: Mapping[str, FloatArray] = field(default_factory=dict)
+    """Their standard deviations, by name."""
 
 
 def run_pipeline(
@@ -85,6 +94,7 @@ def run_pipeline(
     Returns
     -------
     EstimateSeries
+        With the standard deviations and every state of the filter by name.
     """
     with tempfile.TemporaryDirectory() as folder:
         tire_file = Path(folder) / "tire.yaml"
@@ -97,14 +107,32 @@ def run_pipeline(
         pipeline = Pipeline(pipeline_config({**values, **(overrides or {})}))
     if force_model == TRUTH_TYRE:
         pipeline.estimator.model.force_model = truth_force_model(TruthTire(result.tire), result.reference)
-    t, mu_x, mu_y = [], [], []
+    estimator = pipeline.estimator
+    names = estimator.layout.names
+    t, mu_x, mu_y, std_x, std_y, states, stds = [], [], [], [], [], [], []
     for message in result.samples:
         estimate = pipeline.process(message).estimate
         if estimate is not None:
             t.append(estimate.t - result.epoch)
             mu_x.append(estimate.mu_x)
             mu_y.append(estimate.mu_y)
-    return EstimateSeries(np.array(t), np.array(mu_x), np.array(mu_y))
+            std_x.append(_published_std(estimate.mu, estimate.std, estimate.mu_x_states))
+            std_y.append(_published_std(estimate.mu, estimate.std, estimate.mu_y_states))
+            states.append(estimator.x.copy())
+            stds.append(np.sqrt(estimator.P.diagonal()))
+    values = np.array(states).reshape(len(t), len(names))
+    spreads = np.array(stds).reshape(len(t), len(names))
+    return EstimateSeries(
+        np.array(t), np.array(mu_x), np.array(mu_y), np.array(std_x), np.array(std_y),
+        {name: values[:, i] for i, name in enumerate(names)},
+        {name: spreads[:, i] for i, name in enumerate(names)},
+    )  # fmt: skip
+
+
+def _published_std(mu: FloatArray, std: FloatArray, states: tuple[int, ...]) -> float:
+    """The standard deviation of the state whose value is published: the least of ``states`` (EstimateReport)."""
+    own = min(states, key=lambda i: float(mu[i]))
+    return float(std[own])
 
 
 @dataclass(frozen=True)
