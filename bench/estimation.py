@@ -233,16 +233,24 @@ def _worst(segments: list[SegmentScore], field_name: str) -> float:
     return max(values, default=math.nan)
 
 
+def _tracking_cells(x: list[SegmentScore], y: list[SegmentScore]) -> tuple[str, str]:
+    """The worst tracking time and RMSE of each direction's segments, as two cells."""
+    tracked = lambda v: v <= TRACK_TIME  # noqa: E731
+    accurate = lambda v: v <= TRACK_RMSE  # noqa: E731
+    time_cell = f"{_cell(_worst(x, 'track_time'), tracked)} / {_cell(_worst(y, 'track_time'), tracked)}"
+    rmse_cell = f"{_cell(_worst(x, 'rmse'), accurate)} / {_cell(_worst(y, 'rmse'), accurate)}"
+    return time_cell, rmse_cell
+
+
 def goal_table(rows: list[GoalRow], costs: dict[str, float]) -> str:
     """The goals as a markdown table (bold: a goal missed), with the step costs under it."""
     head = (
-        "| scenario | sensors | seed | dry min mu_x / mu_y | after a change: tracked in x / y [s] | RMSE x / y "
-        "| per side RMSE (worst) | within 3 sigma x / y | calibration error (worst) |"
+        "| scenario | sensors | seed | dry min mu_x / mu_y | from the prior: tracked in x / y [s] | RMSE x / y "
+        "| after a change: tracked in x / y [s] | RMSE x / y | per side RMSE (worst) | within 3 sigma x / y "
+        "| calibration error (worst) |"
     )
-    lines = [head, "|" + "---|" * 9]
+    lines = [head, "|" + "---|" * 11]
     dry = lambda v: v >= DRY_REPORT_MINIMUM  # noqa: E731
-    tracked = lambda v: v <= TRACK_TIME  # noqa: E731
-    accurate = lambda v: v <= TRACK_RMSE  # noqa: E731
     for row in rows:
         g = row.score
         sides = _worst(list(g.sides.values()), "rmse") if g.sides else None
@@ -251,10 +259,8 @@ def goal_table(rows: list[GoalRow], costs: dict[str, float]) -> str:
         cells = [
             row.scenario, row.sensors, str(row.seed),
             f"{_cell(g.dry_min_x, dry)} / {_cell(g.dry_min_y, dry)}",
-            f"{_cell(_worst(list(g.changes_x), 'track_time'), tracked)} / "
-            f"{_cell(_worst(list(g.changes_y), 'track_time'), tracked)}",
-            f"{_cell(_worst(list(g.changes_x), 'rmse'), accurate)} / "
-            f"{_cell(_worst(list(g.changes_y), 'rmse'), accurate)}",
+            *_tracking_cells([g.start_x], [g.start_y]),
+            *_tracking_cells(list(g.changes_x), list(g.changes_y)),
             _cell(sides, lambda v: v <= SIDE_RMSE),
             f"{_cell(g.coverage_x, lambda v: v >= COVERAGE)} / {_cell(g.coverage_y, lambda v: v >= COVERAGE)}",
             _cell(calibration),
