@@ -41,6 +41,7 @@ import statistics
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, fields
+from typing import Any
 
 from tire_eucb.estimation.settings import EstimatorSettings
 from tire_eucb.estimation.ukf import FrictionEstimator
@@ -80,7 +81,7 @@ def _value(x: float) -> float | str:
 SENSOR_MODELS: dict[str, SensorSettings | None] = {"ideal": None}
 """The simulator's sensor models by name, passed to ``simulate(sensors=...)``; ``ideal``: its default."""
 
-LAYOUTS: dict[str, dict[str, object]] = {"vehicle": {}, "per_axle": {"per_axle": True}}
+LAYOUTS: dict[str, dict[str, Any]] = {"vehicle": {}, "per_axle": {"per_axle": True}}
 """State layouts whose step cost the goals report: name -> the settings that make it."""
 
 QUICK_DURATIONS = {"mu_step": 14.0, "cruise": 10.0}
@@ -195,7 +196,7 @@ def goals(
     costs = {}
     timing = simulate(SCENARIOS["mu_step"], duration=6.0 if quick else None)
     for layout, overrides in LAYOUTS.items():
-        costs[layout] = round(step_cost_us(timing, 300 if quick else 2000, EstimatorSettings(**overrides)), 1)  # type: ignore[arg-type]
+        costs[layout] = round(step_cost_us(timing, 300 if quick else 2000, EstimatorSettings(**overrides)), 1)
         emit(f"goal_step_cost_{layout}", costs[layout], "us")
     return rows, costs
 

@@ -79,7 +79,7 @@ def test_truth_tire_is_the_stretched_curve_in_combined_slip():
 def test_truth_tire_on_a_low_friction_road_stays_inside_its_friction_ellipse():
     """On lambda = 0.35 the combined force reaches as far out of the pure-slip peaks' ellipse as on the
     test road (about 3 % for the shipped file), not 27 % as with the file's weights at unscaled slips."""
-    truth = TruthTire(default_tire())
+    truth = TruthTire(default_tire(), wheel_side=None)  # a grid of points, not four wheels
     kappa, alpha = np.meshgrid(np.linspace(-0.3, 0.3, 121), np.radians(np.linspace(-15.0, 15.0, 121)))
     fz, vx = np.full(kappa.shape, 4000.0), np.full(kappa.shape, 20.0)
     reach = []

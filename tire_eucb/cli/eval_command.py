@@ -19,6 +19,7 @@ from tire_eucb.models.registry import (
     load_tire,
     model_names,
 )
+from tire_eucb.models.tyre_side import SIDES
 from tire_eucb.output_rule import refuse_overwriting
 
 
@@ -39,6 +40,13 @@ def add_parser(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) 
         "(p: inflation pressure [Pa], Magic Formula only; default the .tir file's INFLPRES, else NOMPRES)",
     )
     parser.add_argument("--output", required=True, help="CSV to write: the input columns plus fx,fy[,mz]")
+    parser.add_argument(
+        "--side",
+        choices=sorted(SIDES),
+        help="the side of the car the tyre is mounted on; on the other side than its file describes (a .tir's "
+        "TYRESIDE, a YAML's side, default left) the tyre is evaluated as its mirror image: alpha and gamma "
+        "negated, fy and mz negated (default: the file's own side)",
+    )
     parser.set_defaults(run=run)
 
 
@@ -67,8 +75,8 @@ def run(args: argparse.Namespace) -> int:
         vx=c.get("vx"),
         pressure=c.get("p"),
     )
-    fx, fy = evaluate(args.model, tire, points)
-    mz = aligning_moment(args.model, tire, points)
+    fx, fy = evaluate(args.model, tire, points, args.side)
+    mz = aligning_moment(args.model, tire, points, args.side)
     results = {"fx": fx, "fy": fy} | ({} if mz is None else {"mz": np.broadcast_to(mz, fx.shape)})
     _refuse_non_finite(args.input, table, results, tire.source)
     rows = ([*row, *(f"{v:.10g}" for v in values)] for row, *values in zip(table.rows, *results.values(), strict=True))

@@ -80,7 +80,7 @@ from tire_eucb.models.eucb import eucb_model
 from tire_eucb.vehicle.forces import aerodynamic_drag
 from tire_eucb.vehicle.loads import wheel_loads
 from tire_eucb.vehicle.parameters import VehicleParameters
-from tire_eucb.vehicle.wheels import WheelKinematics, steer_angles, wheel_kinematics
+from tire_eucb.vehicle.wheels import WHEEL_SIDES, WheelKinematics, steer_angles, wheel_kinematics
 
 FloatArray = NDArray[np.float64]
 
@@ -193,7 +193,8 @@ class MeasurementModel:
         m, tire = measurement, self.tire
         steer = steer_angles(*m.steer)
         speeds = np.asarray(m.wheel_speeds)
-        slips = wheel_kinematics(self.vehicle, m.vx, m.vy, m.yaw_rate, steer, speeds, self.v_low, tire.alpha_offset)
+        offsets = tire.alpha_offsets(WHEEL_SIDES)  # mirrored on the side the file does not describe
+        slips = wheel_kinematics(self.vehicle, m.vx, m.vy, m.yaw_rate, steer, speeds, self.v_low, offsets)
         fz = wheel_loads(self.vehicle, m.ax, m.ay)
         c = tire.coefficients(fz)
         z = np.array([m.ax, m.ay] + ([m.yaw_acceleration] if m.yaw_acceleration is not None else []))
@@ -211,7 +212,7 @@ class MeasurementModel:
             ky=c.ky,
             load_factor_x=c.mu_x / tire.mu_x,
             load_factor_y=c.mu_y / tire.mu_y,
-            fy_offset=tire.fy_shift(fz),
+            fy_offset=tire.fy_shift(fz, WHEEL_SIDES),
             steer=steer,
             drag=float(aerodynamic_drag(self.vehicle, m.vx)),
             z=z,

@@ -30,6 +30,10 @@ Optional keys
     S_Hy and S_Vy (Pacejka 2012 (4.E27), (4.E29)): the models see the slip angle
     ``alpha + alpha_offset`` and add ``fy_offset F_z`` to F_y, so that a free-rolling
     tyre at zero slip angle carries a residual lateral force.
+``side`` (``left`` or ``right``, default ``left``)
+    The side of the car the offsets were measured on, as a ``.tir`` file's ``TYRESIDE``: a tyre
+    on the other side is the mirror image, its offsets' lateral sign flipped
+    (:mod:`tire_eucb.models.tyre_side`).
 ``mu_x_asymmetry`` [-] (default 0, magnitude at most 0.5)
     Driving and braking friction differ: a positive F_x (driving forwards, braking in
     reverse) slides at ``(1 + mu_x_asymmetry) mu_x``, a negative one at
@@ -63,8 +67,9 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from tire_eucb.errors import TireFileError
-from tire_eucb.input_file import TYRE_YAML
+from tire_eucb.input_file import TYRE_YAML, excerpt
 from tire_eucb.models.friction import speed_dependent_friction
+from tire_eucb.models.tyre_side import DEFAULT_SIDE, SIDES, mirror_factor
 from tire_eucb.number_check import require_number
 from tire_eucb.output_file import write_atomically
 from tire_eucb.yaml_file import check_keys, description_and_numbers, read_yaml
@@ -173,6 +178,8 @@ class BrushTire:
     """Horizontal shift of the lateral characteristic [rad] (ply-steer, conicity)."""
     fy_offset: float = 0.0
     """Vertical shift of the lateral characteristic per unit load [-]."""
+    side: str = DEFAULT_SIDE
+    """``left`` or ``right``: the side the offsets describe; mirrored on the other (:mod:`.tyre_side`)."""
     mu_x_asymmetry: float = 0.0
     """Relative excess of the driving over the mean longitudinal friction, and shortfall of the braking one [-]."""
     v_nominal: float = V_NOMINAL_DEFAULT
@@ -197,6 +204,8 @@ class BrushTire:
             _require(self, key, getattr(self, key), lambda v: -2 <= v <= 0, "in [-2, 0]")
         _require(self, "alpha_offset", self.alpha_offset, lambda v: abs(v) <= 0.1, "in [-0.1, 0.1]")
         _require(self, "fy_offset", self.fy_offset, lambda v: abs(v) <= 0.2, "in [-0.2, 0.2]")
+        if self.side not in SIDES:
+            raise TireFileError(f"{self.source}: key 'side' must be one of {sorted(SIDES)}, got {self.side!r}")
         _require(self, "mu_x_asymmetry", self.mu_x_asymmetry, lambda v: abs(v) <= 0.5, "in [-0.5, 0.5]")
         if self.a is not None:
             _require(
@@ -207,13 +216,30 @@ class BrushTire:
                 value = getattr(self.dynamic, f.name)
                 _require(self, f.name, value, *_DYNAMIC_RANGES[f.name[:-1]])
 
-    def shifted_alpha(self, alpha: ArrayLike) -> FloatArray:
-        """The slip angle the models see, ``alpha + alpha_offset`` [rad]."""
-        return np.asarray(alpha, dtype=np.float64) + self.alpha_offset
+    def alpha_offsets(self, wheel_side: ArrayLike | None = None) -> FloatArray:
+        """``alpha_offset`` [rad], its sign flipped where ``wheel_side`` is not the tyre's ``side``.
 
-    def fy_shift(self, fz: ArrayLike) -> FloatArray:
-        """The lateral force offset ``fy_offset F_z`` [N], zero for a lifted wheel."""
-        return self.fy_offset * np.maximum(np.asarray(fz, dtype=np.float64), 0.0)
+        Parameters
+        ----------
+        wheel_side : array_like, optional
+            +1 (left) or -1 (right) per wheel (:data:`~tire_eucb.vehicle.wheels.WHEEL_SIDES`);
+            None: the tyre on its own side.
+        """
+        if wheel_side is None:
+            return np.asarray(self.alpha_offset, dtype=np.float64)
+        return self.alpha_offset * mirror_factor(self.side, wheel_side)
+
+    def shifted_alpha(self, alpha: ArrayLike, wheel_side: ArrayLike | None = None) -> FloatArray:
+        """The slip angle the models see, ``alpha + alpha_offset`` [rad], mirrored per wheel (:meth:`alpha_offsets`)."""
+        return np.asarray(alpha, dtype=np.float64) + self.alpha_offsets(wheel_side)
+
+    def fy_shift(self, fz: ArrayLike, wheel_side: ArrayLike | None = None) -> FloatArray:
+        """The lateral force offset ``fy_offset F_z`` [N], zero for a lifted wheel, mirrored per wheel.
+
+        ``wheel_side`` as in :meth:`alpha_offsets`.
+        """
+        shift = self.fy_offset * np.maximum(np.asarray(fz, dtype=np.float64), 0.0)
+        return shift if wheel_side is None else shift * mirror_factor(self.side, wheel_side)
 
     def longitudinal_direction_factor(self, sx: ArrayLike) -> FloatArray | float:
         """``1 + mu_x_asymmetry sign(S_x)``: the longitudinal friction of the slip's direction over ``mu_x``."""
@@ -311,6 +337,7 @@ _OPTIONAL_KEYS = (
     "mu_x_asymmetry",
     "v_nominal",
     "a",
+    "side",
     "description",
 )
 
@@ -340,13 +367,19 @@ def brush_tire_from_mapping(data: Any, source: str = "<memory>") -> BrushTire:
     if given_dynamic and len(given_dynamic) != len(_DYNAMIC_KEYS):
         missing = [k for k in _DYNAMIC_KEYS if k not in data]
         raise TireFileError(f"{source}: dynamic friction needs all of {list(_DYNAMIC_KEYS)}; missing {missing}")
-    description, numbers = description_and_numbers(data, source, TireFileError)
+    side = data.get("side", DEFAULT_SIDE)
+    if not isinstance(side, str):
+        raise TireFileError(f"{source}: key 'side' must be text ({' or '.join(SIDES)}), got {excerpt(side)}")
+    description, numbers = description_and_numbers(
+        {k: v for k, v in data.items() if k != "side"}, source, TireFileError
+    )
     dynamic = DynamicFriction(**{k: numbers[k] for k in _DYNAMIC_KEYS}) if given_dynamic else None
     optional = {k: numbers[k] for k in _OPTIONAL_KEYS if k in numbers}
     return BrushTire(
         **{k: numbers[k] for k in _CORE_KEYS},
         **optional,
         dynamic=dynamic,
+        side=side.strip().lower(),
         description=description,
         source=source,
     )

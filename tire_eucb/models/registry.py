@@ -16,7 +16,10 @@ and one line in :data:`MODELS` (doc/tyre_models.md). ``tire-eucb eval --model``,
 
 from __future__ import annotations
 
+from dataclasses import replace
 from pathlib import Path
+
+import numpy as np
 
 from tire_eucb.errors import UsageError
 from tire_eucb.models.brush import aaucb_model, daucb_model, saucb_model
@@ -149,7 +152,7 @@ def load_tire(path: str | Path) -> Tire:
     return read_tir(path) if path.suffix.lower() == ".tir" else load_brush_tire(path)
 
 
-def evaluate(model: str, tire: Tire, points: OperatingPoints) -> Forces:
+def evaluate(model: str, tire: Tire, points: OperatingPoints, side: str | None = None) -> Forces:
     """Forces of the named model at the operating points.
 
     Parameters
@@ -160,6 +163,10 @@ def evaluate(model: str, tire: Tire, points: OperatingPoints) -> Forces:
         The tyre; the model must accept its kind.
     points : OperatingPoints
         Where to evaluate.
+    side : str, optional
+        ``left`` or ``right``: the side of the car the tyre is mounted on; on the other side than
+        its file's (``tire.side``) it is the mirror image (:mod:`tire_eucb.models.tyre_side`).
+        None: the file's own side.
 
     Returns
     -------
@@ -171,7 +178,17 @@ def evaluate(model: str, tire: Tire, points: OperatingPoints) -> Forces:
     UsageError
         For an unknown model name, or a model that cannot use this kind of tyre file.
     """
-    return tire_model(model).forces(tire, points)
+    points, sign = _mounted(tire, points, side)
+    fx, fy = tire_model(model).forces(tire, points)
+    return fx, fy if sign > 0 else -fy
+
+
+def _mounted(tire: Tire, points: OperatingPoints, side: str | None) -> tuple[OperatingPoints, float]:
+    """The points the file's tyre sees, and the sign of F_y and M_z: mirrored on the other side (tyre_side)."""
+    if side is None or side == tire.side:
+        return points, 1.0
+    mirrored = -np.asarray(points.alpha, dtype=np.float64), -np.asarray(points.gamma, dtype=np.float64)
+    return replace(points, alpha=mirrored[0], gamma=mirrored[1]), -1.0
 
 
 def aligning_moment_unavailable(model: str, tire: Tire) -> str | None:
@@ -184,7 +201,7 @@ def aligning_moment_unavailable(model: str, tire: Tire) -> str | None:
     return None
 
 
-def aligning_moment(model: str, tire: Tire, points: OperatingPoints) -> FloatArray | None:
+def aligning_moment(model: str, tire: Tire, points: OperatingPoints, side: str | None = None) -> FloatArray | None:
     """Aligning moment M_z of the named model at the operating points, where it gives one.
 
     Parameters
@@ -195,10 +212,14 @@ def aligning_moment(model: str, tire: Tire, points: OperatingPoints) -> FloatArr
         The tyre.
     points : OperatingPoints
         Where to evaluate.
+    side : str, optional
+        The side of the car the tyre is mounted on, as in :func:`evaluate`.
 
     Returns
     -------
     ndarray or None
         M_z [N m], ISO-W; None when this model gives no aligning moment with this kind of tyre file.
     """
-    return tire_model(model).aligning_moment(tire, points)
+    points, sign = _mounted(tire, points, side)
+    mz = tire_model(model).aligning_moment(tire, points)
+    return mz if mz is None or sign > 0 else -mz

@@ -132,7 +132,7 @@ def identify_eucb(tire: MagicFormulaTire, fz_nominal: float) -> BrushTire:
     fit = fit_eucb(longitudinal, lateral, offsets=True, fz_nominal=fz_nominal)
     description = f"EUCB identified from the pure-slip curves of {Path(tire.source).name}"
     refit = refit_lateral_for_friction(tire, fit.tire)
-    return replace(refit, description=description, source="<identified>")
+    return replace(refit, side=tire.side, description=description, source="<identified>")  # offsets of its side
 
 
 def refit_lateral_for_friction(tire: MagicFormulaTire, start: BrushTire) -> BrushTire:

@@ -120,11 +120,11 @@ def run_pipeline(
             std_y.append(_published_std(estimate.mu, estimate.std, estimate.mu_y_states))
             states.append(estimator.x.copy())
             stds.append(np.sqrt(estimator.P.diagonal()))
-    values = np.array(states).reshape(len(t), len(names))
+    state_values = np.array(states).reshape(len(t), len(names))
     spreads = np.array(stds).reshape(len(t), len(names))
     return EstimateSeries(
         np.array(t), np.array(mu_x), np.array(mu_y), np.array(std_x), np.array(std_y),
-        {name: values[:, i] for i, name in enumerate(names)},
+        {name: state_values[:, i] for i, name in enumerate(names)},
         {name: spreads[:, i] for i, name in enumerate(names)},
     )  # fmt: skip
 

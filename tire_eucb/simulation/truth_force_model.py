@@ -14,7 +14,8 @@ of the truth is that over the file's own friction at the same load and slip dire
 ``lambda = mu / mu_file(F_z, S_x)``, which is ``state / mu_x`` of the file: the
 simulator's ``lambda = mu / mu_ref`` (:mod:`.truth_tire`). The measurement model shifts
 the slip angle by the file's ``alpha_offset`` and adds its ``fy_offset F_z`` around the
-force model; the Magic Formula carries its own shifts, so those two are undone here.
+force model (each mirrored on its wheel's side); the Magic Formula carries its own shifts, so those two
+are undone here.
 """
 
 from __future__ import annotations
@@ -25,7 +26,7 @@ from numpy.typing import NDArray
 from tire_eucb.estimation.force_models import ForceModel
 from tire_eucb.models.brush_tire import BrushCoefficients, BrushTire
 from tire_eucb.simulation.truth_tire import TruthTire
-from tire_eucb.vehicle.wheels import WheelKinematics
+from tire_eucb.vehicle.wheels import WHEEL_SIDES, WheelKinematics
 
 FloatArray = NDArray[np.float64]
 
@@ -47,8 +48,8 @@ def truth_force_model(truth: TruthTire, reference: BrushTire) -> ForceModel:
 
     def forces(slips: WheelKinematics, fz: FloatArray, c: BrushCoefficients) -> tuple[FloatArray, FloatArray]:
         file = reference.coefficients(fz, sx=slips.sx)
-        alpha = slips.alpha - reference.alpha_offset  # the measurement model's shift, undone
+        alpha = slips.alpha - reference.alpha_offsets(WHEEL_SIDES)  # the measurement model's shift, undone
         fx, fy = truth.forces(slips.kappa, alpha, fz, np.abs(slips.vcx), c.mu_x / file.mu_x, c.mu_y / file.mu_y)
-        return fx, fy - reference.fy_shift(fz)  # the measurement model adds the file's offset back
+        return fx, fy - reference.fy_shift(fz, WHEEL_SIDES)  # the measurement model adds the file's offset back
 
     return forces

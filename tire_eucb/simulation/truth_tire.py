@@ -31,6 +31,9 @@ either force at the small slips of a wet road, and the shipped MF 6.1 tyre at la
 (3 % on the test road): a tyre with more grip in combined slip than the road has. The
 scaling is per wheel, so split friction needs no second tyre; lambda > 0.
 
+Each wheel's tyre is the file's on the side of the car its TYRESIDE names and the mirror image
+on the other (:mod:`tire_eucb.models.tyre_side`): ``F_y(alpha) -> -F_y(-alpha)``.
+
 The equations are those of :mod:`tire_eucb.models.magic_formula` (MFeval 4.3,
 useMode 111), evaluated through its stage functions with the scales as arrays,
 one entry per wheel, so that one call serves four wheels on different surfaces.
@@ -49,6 +52,8 @@ from tire_eucb.models.magic_formula import MagicFormulaTire
 from tire_eucb.models.magic_formula.combined import kappa_induced_fy, weighting_gxa, weighting_gyk
 from tire_eucb.models.magic_formula.limits import condition_inputs
 from tire_eucb.models.magic_formula.pure import load_terms, pure_lateral, pure_longitudinal
+from tire_eucb.models.tyre_side import mirror_factor
+from tire_eucb.vehicle.wheels import WHEEL_SIDES
 
 FloatArray = NDArray[np.float64]
 
@@ -60,10 +65,15 @@ class TruthTire:
     ----------
     tire : MagicFormulaTire
         The unscaled tyre (its own LMUX, LMUY are multiplied by the scales).
+    wheel_side : array_like or None
+        +1 (left) or -1 (right) along the inputs' last axis: default the four wheels'
+        (:data:`~tire_eucb.vehicle.wheels.WHEEL_SIDES`); None: every point on the file's own side.
     """
 
-    def __init__(self, tire: MagicFormulaTire) -> None:
+    def __init__(self, tire: MagicFormulaTire, wheel_side: ArrayLike | None = WHEEL_SIDES) -> None:
         self.tire = tire
+        self.mirror: FloatArray | float = 1.0 if wheel_side is None else mirror_factor(tire.side, wheel_side)
+        """+1 on the side the file describes, -1 mirrored (module docstring)."""
         self._coefficients: Mapping[str, float] = dict(tire.resolved)
         self._mf52 = tire.is_mf52
 
@@ -77,7 +87,8 @@ class TruthTire:
         kappa : array_like
             Practical slip ratio [-], shape (4,).
         alpha : array_like
-            Slip angle [rad], shape (4,).
+            Slip angle [rad], shape (4,), in the order of :class:`~tire_eucb.vehicle.wheels.Wheel` (each
+            wheel's side decides its mirror).
         fz : array_like
             Vertical load [N], shape (4,); <= 0 gives zero force.
         vx : array_like
@@ -97,8 +108,9 @@ class TruthTire:
         lx, ly = np.asarray(scale_x, dtype=np.float64), np.asarray(scale_y, dtype=np.float64)
         c["LMUX"], c["LMUY"] = base["LMUX"] * lx, base["LMUY"] * ly
         c["LHX"], c["LHY"] = base["LHX"] * lx, base["LHY"] * ly  # S_Hx (4.E17), S_Hy (4.E27): similarity
+        mirror = self.mirror
         with np.errstate(all="ignore"):
-            op = condition_inputs(c, kappa, alpha, fz, 0.0, vx, None)
+            op = condition_inputs(c, kappa, mirror * np.asarray(alpha, dtype=np.float64), fz, 0.0, vx, None)
             load = load_terms(c, op)
             similar = replace(op, kappa=op.kappa / lx, alpha=op.alpha / ly)  # the weights' slips (docstring)
             fx = weighting_gxa(c, similar, load) * pure_longitudinal(c, op, load).fx0  # (4.E50)
@@ -106,4 +118,4 @@ class TruthTire:
             s_vyk = kappa_induced_fy(c, similar, load, lateral.mu_y)  # (4.E66)
             fy = weighting_gyk(c, similar, load) * lateral.fy0 + s_vyk  # (4.E58)
         lifted = np.asarray(fz) <= 0.0
-        return np.where(lifted, 0.0, fx), np.where(lifted, 0.0, fy)
+        return np.where(lifted, 0.0, fx), np.where(lifted, 0.0, mirror * fy)

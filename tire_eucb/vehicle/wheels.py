@@ -52,6 +52,10 @@ FRONT_WHEELS = (Wheel.FL, Wheel.FR)
 REAR_WHEELS = (Wheel.RL, Wheel.RR)
 """The rear wheels."""
 
+WHEEL_SIDES = np.array([1.0, -1.0, 1.0, -1.0])
+"""Side of each wheel, in the order of :class:`Wheel`: +1 left (``y > 0``, REP-103), -1 right; a tyre is
+evaluated mirrored on the side its file does not describe (:mod:`tire_eucb.models.tyre_side`)."""
+
 
 class WheelKinematics(NamedTuple):
     """Per-wheel velocities and slips, each of shape (..., 4)."""
@@ -127,7 +131,7 @@ def wheel_kinematics(
     steer: ArrayLike,
     wheel_speeds: ArrayLike,
     v_low: float = V_LOW_DEFAULT,
-    alpha_offset: float = 0.0,
+    alpha_offset: ArrayLike = 0.0,
 ) -> WheelKinematics:
     """Per-wheel velocities and practical and theoretical slips.
 
@@ -145,9 +149,10 @@ def wheel_kinematics(
         Spin speeds Omega [rad/s], positive rolling forward, shape (..., 4).
     v_low : float
         Low-speed floor of the slip divisors [m/s] (:mod:`tire_eucb.kinematics`).
-    alpha_offset : float
-        The tyre's slip-angle offset [rad] (``BrushTire.alpha_offset``), added to alpha; when it
-        is not 0 the theoretical slips are those of the shifted practical slips (eqs 1-2).
+    alpha_offset : array_like
+        The tyres' slip-angle offsets [rad], a number or one per wheel (``BrushTire.alpha_offsets``,
+        mirrored per side), added to alpha; when one is not 0 the theoretical slips are those of the
+        shifted practical slips (eqs 1-2).
 
     Returns
     -------
@@ -158,10 +163,10 @@ def wheel_kinematics(
     radius = vehicle.wheel_radii()
     practical = practical_slips(vcx, vcy, wheel_speeds, radius, v_low)
     reverse = np.asarray(vcx < 0.0)
-    if alpha_offset == 0.0:
+    if not np.any(alpha_offset):
         alpha = practical.alpha
         theoretical = theoretical_slips(vcx, vcy, wheel_speeds, radius, v_low)
     else:
-        alpha = practical.alpha + alpha_offset
+        alpha = practical.alpha + np.asarray(alpha_offset, dtype=np.float64)
         theoretical = theoretical_from_practical(practical.kappa, alpha, reverse)
     return WheelKinematics(vcx, vcy, practical.kappa, alpha, theoretical.sx, theoretical.sy, reverse)

@@ -25,6 +25,7 @@ from tire_eucb.models.magic_formula.coefficients import (
 )
 from tire_eucb.models.magic_formula.limits import OperatingPoint
 from tire_eucb.models.magic_formula.pure import load_terms, pure_lateral, pure_longitudinal
+from tire_eucb.models.tyre_side import DEFAULT_SIDE, SIDES
 
 _FORCE_OF_SECTION = {
     "LONGITUDINAL_COEFFICIENTS": "F_x",
@@ -162,6 +163,14 @@ class MagicFormulaTire:
         """Where the tyre came from (the file path), for messages."""
         path = self.origin.path if self.origin is not None else None
         return "(tyre set in code)" if path is None else str(path)
+
+    @property
+    def side(self) -> str:
+        """``left`` or ``right``: the side the file describes, its TYRESIDE (absent or blank: LEFT, MFeval's readTIR).
+
+        A tyre on the other side is the mirror image (:mod:`tire_eucb.models.tyre_side`).
+        """
+        return self.texts.get("TYRESIDE", "").strip().lower() or DEFAULT_SIDE
 
     @property
     def fnomin(self) -> float:
@@ -388,6 +397,12 @@ def check_entries(
         for low, high in RANGES
         if resolved[low] > resolved[high]
     ]
+    side = texts.get("TYRESIDE")
+    if side is not None and side.strip() and side.strip().lower() not in SIDES:  # a blank one: not given
+        problems.append(
+            _where(origin, "TYRESIDE", text=True)
+            + f"{side!r} is not a side: 'LEFT' or 'RIGHT' (the side the file describes; doc/tir_files.md)"
+        )
     for key, accepted in SI_UNITS.items():
         unit = texts.get(key)
         if unit is not None and unit.strip().lower() not in accepted:

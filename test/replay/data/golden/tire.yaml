@@ -12,5 +12,6 @@ mu_y_load_sensitivity: -0.06346689518422756
 alpha_offset: 0.0012676400137188785
 fy_offset: 0.018554419223032005
 mu_x_asymmetry: 0.0834513544255058
+side: "right"
 description: "EUCB identified from the pure-slip curves of MagicFormula61_Parameters.tir"
 a: 0.1
