@@ -18,13 +18,14 @@ from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
-from estimation import estimation
+from estimation import QUICK_DURATIONS, SENSOR_MODELS, estimation, goals
 from node import node_bench
 from replay import replay
 
 from tire_eucb.models.eucb import eucb, eucb_dynamic, eucb_forces
 from tire_eucb.models.magic_formula import mf_forces, read_tir
 from tire_eucb.models.paper_tire import PAPER_SIM_TIRE
+from tire_eucb.simulation.scenarios import SCENARIOS
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -199,6 +200,8 @@ def main() -> None:
     emit("mf61_over_eucb_cost_ratio", round(t_mf / t_full, 2), "x (both from practical slips)")
     identification(args.quick)
     estimation(args.quick, emit)
+    goal_scenarios = list(QUICK_DURATIONS) if args.quick else list(SCENARIOS)
+    goals(emit, goal_scenarios, [0] if args.quick else [0, 1, 2], list(SENSOR_MODELS), args.quick)
     replay(args.quick, emit)
     node_bench(args.quick, emit)
 
