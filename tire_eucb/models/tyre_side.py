@@ -4,9 +4,10 @@ A tyre property file describes one tyre as it was measured, mounted on one side 
 a ``.tir`` file says which in ``TYRESIDE`` (``'LEFT'`` or ``'RIGHT'``; MFeval 4.3.1's
 ``readTIR`` takes ``'LEFT'`` when the key is absent, and its solver evaluates the file as given
 whatever the key says), a tyre YAML in its optional ``side`` key (default ``left``, the same).
-Multibody codes that mount one file on both sides of a car (MF-Tyre in Adams, MotionSolve's
-AutoTire with its *Tire Side*) evaluate the tyre on the other side as the mirror image of the
-file's, so that a car on four tyres of one file is symmetric.
+Multibody codes mount one file on both sides of a car and give each tyre its side (MotionSolve's
+AutoTire panel has a *Tire Side*, left or right, per tyre, Altair HyperWorks 2021 help); MF-Tyre and
+Adams evaluate a tyre on the other side than its file's as the file's mirror image (issue 18), so
+that a car on four tyres of one file is symmetric.
 
 The mirror is the reflection in the wheel plane, ``y -> -y`` of the wheel frame (ISO-W): the
 slip angle and the camber change sign and so do the lateral force and the moments about x and
