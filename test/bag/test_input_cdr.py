@@ -9,6 +9,7 @@ from hypothesis import strategies as st
 
 from tire_eucb.bag.input_cdr import decode_input
 from tire_eucb.bag.messages import IMU, JOINT_STATE, ODOMETRY, TYPESTORE, header_at_ns
+from tire_eucb.bag.reader import imu_record
 
 _T = TYPESTORE.types
 finite = st.floats(allow_nan=False, allow_infinity=False, width=64)
@@ -39,6 +40,8 @@ def joint_states(draw: st.DrawFn) -> object:
 @st.composite
 def imus(draw: st.DrawFn) -> object:
     values = draw(st.lists(any_float, min_size=37, max_size=37))
+    if draw(st.booleans()):
+        values[4] = -1.0  # no orientation (REP-145)
     return _T[IMU](
         header=_header(draw(stamps), draw(text)),
         orientation=_T["geometry_msgs/msg/Quaternion"](x=values[0], y=values[1], z=values[2], w=values[3]),
@@ -81,8 +84,10 @@ def rosbags_fields(raw: bytes, msgtype: str) -> tuple:
     if msgtype == JOINT_STATE:
         return ns, seconds, list(msg.name), [*map(float, msg.position)], [*map(float, msg.velocity)], ""
     if msgtype == IMU:
-        acc = msg.linear_acceleration
-        return ns, seconds, float(acc.x), float(acc.y), float(msg.angular_velocity.z), ""
+        acc, gyro, q = msg.linear_acceleration, msg.angular_velocity, msg.orientation
+        orientation = None if msg.orientation_covariance[0] == -1.0 else (q.x, q.y, q.z, q.w)
+        return (ns, seconds, float(acc.x), float(acc.y), float(gyro.z), float(acc.z), float(gyro.x), float(gyro.y),
+                msg.header.frame_id, orientation, "")  # fmt: skip
     twist = msg.twist.twist
     return ns, seconds, float(twist.linear.x), float(twist.linear.y), float(twist.angular.z), msg.child_frame_id
 
@@ -92,7 +97,8 @@ def fast_fields(raw: bytes, msgtype: str) -> tuple:
     if msgtype == JOINT_STATE:
         return ns, value.stamp, list(value.names), list(value.positions), list(value.velocities), child
     if msgtype == IMU:
-        return ns, value.stamp, value.ax, value.ay, value.yaw_rate, child
+        return (ns, value.stamp, value.ax, value.ay, value.yaw_rate, value.az, value.roll_rate, value.pitch_rate,
+                value.frame_id, value.orientation, child)  # fmt: skip
     return ns, value.stamp, value.vx, value.vy, value.yaw_rate, child
 
 
@@ -182,3 +188,12 @@ def test_names_repeated_from_the_last_message_only_when_their_bytes_are() -> Non
     for names, frame in sequence:  # the frame shifts the field's offset; the names must follow every change
         raw = message(names, frame)
         assert fast_fields(raw, JOINT_STATE) == rosbags_fields(raw, JOINT_STATE)
+
+
+@settings(max_examples=100, deadline=None)
+@given(imus(), st.booleans())
+def test_the_reader_gives_the_same_imu_record_through_rosbags(msg: object, little_endian: bool) -> None:
+    raw = bytes(TYPESTORE.serialize_cdr(msg, IMU, little_endian=little_endian))
+    value, _, _ = decode_input(raw, IMU)
+    through_rosbags = imu_record(value.stamp, TYPESTORE.deserialize_cdr(raw, IMU))
+    assert repr(through_rosbags) == repr(value)

@@ -38,10 +38,15 @@ IMU_DOUBLES = 4 + 9 + 3 + 9 + 3 + 9
 """orientation, its covariance, angular_velocity, its covariance, linear_acceleration, its covariance."""
 ODOMETRY_DOUBLES = 3 + 4 + 36 + 3 + 3 + 36
 """pose.pose (position, orientation), pose.covariance, twist.twist (linear, angular), twist.covariance."""
-_USED = {IMU: (25, 26, 15), ODOMETRY: (43, 44, 48)}
-"""Index among the message's doubles of the used values, in the order of the input's fields
-(x, y, yaw rate): linear_acceleration.x, .y and angular_velocity.z of an Imu;
-twist.twist.linear.x, .y and angular.z of an Odometry."""
+ODOMETRY_USED = (43, 44, 48)
+"""Index among an Odometry's doubles of twist.twist.linear.x, .y and angular.z (the input's fields in order)."""
+IMU_ORIENTATION_COVARIANCE = 4
+"""Index among an Imu's doubles of ``orientation_covariance[0]``; the orientation's x, y, z, w are the first four."""
+IMU_USED = (25, 26, 15, 27, 13, 14)
+"""Index among an Imu's doubles of linear_acceleration.x, .y, angular_velocity.z, linear_acceleration.z,
+angular_velocity.x, .y: the input's numeric fields in order."""
+NO_ORIENTATION = -1.0
+"""``orientation_covariance[0]`` of an IMU that gives no orientation (REP-145, sensor_msgs/Imu)."""
 
 Decoded = tuple[JointStateInput | OdometryInput | ImuInput, int, str]
 """The pipeline input, ``header.stamp`` in ns, and ``child_frame_id`` (odometry; else empty)."""
@@ -95,11 +100,11 @@ def _string(raw: bytes | memoryview, pos: int, order: str) -> tuple[str, int]:
     return bytes(raw[pos + 4 : end - 1]).decode(), end
 
 
-def _header(raw: bytes | memoryview, order: str) -> tuple[int, float, int]:
-    """``header.stamp`` in ns and in seconds (as the reader's ``header_seconds``), and the position after frame_id."""
+def _header(raw: bytes | memoryview, order: str) -> tuple[int, float, str, int]:
+    """``header.stamp`` in ns and in seconds (as the reader's ``header_seconds``), frame_id, the position after it."""
     sec, nanosec = _STAMP[order].unpack_from(raw, BODY)
-    _, pos = _string(raw, BODY + 8, order)
-    return sec * 1_000_000_000 + nanosec, sec + 1e-9 * nanosec, pos
+    frame_id, pos = _string(raw, BODY + 8, order)
+    return sec * 1_000_000_000 + nanosec, sec + 1e-9 * nanosec, frame_id, pos
 
 
 def _doubles(raw: bytes | memoryview, pos: int, order: str) -> tuple[tuple[float, ...], int]:
@@ -154,7 +159,7 @@ def _names(raw: bytes | memoryview, pos: int, order: str) -> tuple[tuple[str, ..
 
 def _joint_state(raw: bytes | memoryview) -> Decoded:
     order = _order(raw)
-    stamp_ns, stamp, pos = _header(raw, order)
+    stamp_ns, stamp, _, pos = _header(raw, order)
     names, pos = _names(raw, _align(pos, 4), order)
     positions, pos = _doubles(raw, pos, order)
     velocities, pos = _doubles(raw, pos, order)
@@ -163,33 +168,37 @@ def _joint_state(raw: bytes | memoryview) -> Decoded:
     return JointStateInput(stamp, names, positions, velocities), stamp_ns, ""
 
 
-def _fixed(
-    make: type[ImuInput] | type[OdometryInput], used: tuple[int, int, int], count: int, with_child_frame: bool
-) -> Callable[[bytes | memoryview], Decoded]:
-    """The decoder of a message that is a header, for odometry a child_frame_id, then ``count`` doubles.
+def _fixed_doubles(raw: bytes | memoryview, pos: int, order: str, count: int) -> tuple[float, ...]:
+    """The ``count`` doubles from ``pos`` (8-aligned first) that end the message."""
+    pos = _align(pos, 8)
+    end = pos + 8 * count
+    if end > len(raw):
+        raise ValueError("message shorter than its fields")
+    _finish(raw, end)
+    return struct.unpack_from(f"{order}{count}d", raw, pos)
 
-    ``make(stamp, *values)`` builds the input from the doubles at the indices ``used``.
-    """
 
-    def decode(raw: bytes | memoryview) -> Decoded:
-        order = _order(raw)
-        stamp_ns, stamp, pos = _header(raw, order)
-        child = ""
-        if with_child_frame:
-            child, pos = _string(raw, _align(pos, 4), order)
-        pos = _align(pos, 8)
-        double = _DOUBLE[order]
-        end = pos + 8 * count
-        if end > len(raw):
-            raise ValueError("message shorter than its fields")
-        _finish(raw, end)
-        return make(stamp, *(double.unpack_from(raw, pos + 8 * i)[0] for i in used)), stamp_ns, child
+def _odometry(raw: bytes | memoryview) -> Decoded:
+    order = _order(raw)
+    stamp_ns, stamp, _, pos = _header(raw, order)
+    child, pos = _string(raw, _align(pos, 4), order)
+    values = _fixed_doubles(raw, pos, order, ODOMETRY_DOUBLES)
+    return OdometryInput(stamp, *(values[i] for i in ODOMETRY_USED)), stamp_ns, child
 
-    return decode
+
+def _imu(raw: bytes | memoryview) -> Decoded:
+    order = _order(raw)
+    stamp_ns, stamp, frame_id, pos = _header(raw, order)
+    values = _fixed_doubles(raw, pos, order, IMU_DOUBLES)
+    given = values[IMU_ORIENTATION_COVARIANCE] != NO_ORIENTATION
+    orientation = (values[0], values[1], values[2], values[3]) if given else None
+    ax, ay, yaw_rate, az, roll_rate, pitch_rate = (values[i] for i in IMU_USED)
+    value = ImuInput(stamp, ax, ay, yaw_rate, az, roll_rate, pitch_rate, frame_id, orientation)
+    return value, stamp_ns, ""
 
 
 _DECODERS: dict[str, Callable[[bytes | memoryview], Decoded]] = {
     JOINT_STATE: _joint_state,
-    IMU: _fixed(ImuInput, _USED[IMU], IMU_DOUBLES, with_child_frame=False),
-    ODOMETRY: _fixed(OdometryInput, _USED[ODOMETRY], ODOMETRY_DOUBLES, with_child_frame=True),
+    IMU: _imu,
+    ODOMETRY: _odometry,
 }

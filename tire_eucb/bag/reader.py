@@ -33,7 +33,7 @@ from typing import Any, NamedTuple
 from rosbags.interfaces import Connection
 from rosbags.rosbag2 import Reader
 
-from tire_eucb.bag.input_cdr import decode_input
+from tire_eucb.bag.input_cdr import NO_ORIENTATION, decode_input
 from tire_eucb.bag.mcap_salvage import SalvagedMcap
 from tire_eucb.bag.messages import TYPESTORE, VECTOR3_STAMPED, WRENCH_STAMPED, header_seconds
 from tire_eucb.bag.sqlite_salvage import SalvagedSqlite
@@ -176,12 +176,22 @@ def _convert(role: str, msg: Any) -> RecordValue:
         twist = msg.twist.twist
         return OdometryInput(stamp, float(twist.linear.x), float(twist.linear.y), float(twist.angular.z))
     if role == "imu":
-        acc = msg.linear_acceleration
-        return ImuInput(stamp, float(acc.x), float(acc.y), float(msg.angular_velocity.z))
+        return imu_record(stamp, msg)
     if role == "truth_friction":
         return TruthFriction(stamp, float(msg.vector.x), float(msg.vector.y))
     force = msg.wrench.force
     return TruthForce(stamp, WHEEL_NAMES.index(role.rsplit("_", 1)[1]), float(force.x), float(force.y), float(force.z))
+
+
+def imu_record(stamp: float, msg: Any) -> ImuInput:
+    """The :class:`ImuInput` of a deserialised ``sensor_msgs/Imu``: every field the pipeline reads (REP-145)."""
+    acc, gyro, q = msg.linear_acceleration, msg.angular_velocity, msg.orientation
+    given = float(msg.orientation_covariance[0]) != NO_ORIENTATION
+    orientation = (float(q.x), float(q.y), float(q.z), float(q.w)) if given else None
+    return ImuInput(
+        stamp, float(acc.x), float(acc.y), float(gyro.z), float(acc.z), float(gyro.x), float(gyro.y),
+        str(msg.header.frame_id), orientation,
+    )  # fmt: skip
 
 
 class BagReader:

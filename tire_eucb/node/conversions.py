@@ -51,13 +51,24 @@ def odometry_input(msg: Odometry) -> OdometryInput:
     )
 
 
+NO_ORIENTATION = -1.0
+"""``orientation_covariance[0]`` of an IMU that gives no orientation (REP-145, sensor_msgs/Imu)."""
+
+
 def imu_input(msg: Imu) -> ImuInput:
-    """The used fields of a ``sensor_msgs/Imu`` (body frame)."""
+    """The used fields of a ``sensor_msgs/Imu``, in the IMU's frame (``header.frame_id``)."""
+    acc, gyro, q = msg.linear_acceleration, msg.angular_velocity, msg.orientation
+    given = msg.orientation_covariance[0] != NO_ORIENTATION
     return ImuInput(
         stamp=stamp_seconds(msg.header.stamp),
-        ax=msg.linear_acceleration.x,
-        ay=msg.linear_acceleration.y,
-        yaw_rate=msg.angular_velocity.z,
+        ax=acc.x,
+        ay=acc.y,
+        yaw_rate=gyro.z,
+        az=acc.z,
+        roll_rate=gyro.x,
+        pitch_rate=gyro.y,
+        frame_id=msg.header.frame_id,
+        orientation=(q.x, q.y, q.z, q.w) if given else None,
     )
 
 

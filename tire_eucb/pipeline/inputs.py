@@ -10,6 +10,7 @@ replay reject the same ones.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 
@@ -44,7 +45,7 @@ class OdometryInput:
 
 @dataclass(frozen=True, slots=True)
 class ImuInput:
-    """``sensor_msgs/Imu``: body-frame specific force and yaw rate."""
+    """``sensor_msgs/Imu``: specific force and angular velocity in the IMU's frame (REP-145)."""
 
     stamp: float
     """``header.stamp`` [s]."""
@@ -54,6 +55,16 @@ class ImuInput:
     """``linear_acceleration.y`` [m/s^2]."""
     yaw_rate: float
     """``angular_velocity.z`` [rad/s]."""
+    az: float = math.nan
+    """``linear_acceleration.z`` [m/s^2]; NaN when the source gives none (older records)."""
+    roll_rate: float = 0.0
+    """``angular_velocity.x`` [rad/s]."""
+    pitch_rate: float = 0.0
+    """``angular_velocity.y`` [rad/s]."""
+    frame_id: str = ""
+    """``header.frame_id``; empty: the vehicle's base frame is assumed."""
+    orientation: tuple[float, float, float, float] | None = None
+    """``orientation`` (x, y, z, w), None when ``orientation_covariance[0]`` is -1 (not given)."""
 
 
 PipelineInput = JointStateInput | OdometryInput | ImuInput
