@@ -26,6 +26,23 @@ tire_eucb_node:
       # header.frame_id of tire_forces/fl, fr, rl, rr: each force is in its wheel's frame
       # (x along the wheel heading, y left, z up).
       wheels: [wheel_fl, wheel_fr, wheel_rl, wheel_rr]
+      # The vehicle's base frame (REP-103: x forward, y left, z up): the imu's specific force
+      # and angular velocity are rotated from their header.frame_id into it (doc/imu_frames.md).
+      base: base_link
+
+    # Where the IMU sits. Its samples are rotated from header.frame_id into frames.base: none
+    # for frames.base or an empty frame_id; by /tf_static (frames.base -> frame_id) when the
+    # bag or the live system has it; else, for the frame named here, by the mount rotation;
+    # any other frame_id is used unrotated and reported in /diagnostics ("imu frame").
+    imu:
+      frame: imu_link             # the frame_id the mount rotation describes
+      mount_roll: 0.0             # rad, frames.base -> imu.frame as static_transform_publisher's
+      mount_pitch: 0.0            # rad   --roll --pitch --yaw: v_base = Rz(yaw) Ry(pitch) Rx(roll) v_imu
+      mount_yaw: 0.0              # rad
+      grade_time: 2.0             # s, grade estimate (odometry dv/dt against the specific force) that
+                                  # takes gravity out of the velocity propagation; 0: none
+      level_time: 0.0             # s, straight steady driving averaged to estimate the residual mount
+                                  # roll and pitch (needs gravity in the IMU); 0: not estimated
 
     # Vehicle geometry and inertia (config/vehicles/passenger_car.yaml explains the values).
     vehicle:

@@ -39,6 +39,7 @@ from tire_eucb.bag.messages import TYPESTORE, VECTOR3_STAMPED, WRENCH_STAMPED, h
 from tire_eucb.bag.sqlite_salvage import SalvagedSqlite
 from tire_eucb.errors import BagError, UsageError
 from tire_eucb.input_file import BAG_METADATA
+from tire_eucb.pipeline.imu_frame import StaticTransform
 from tire_eucb.pipeline.input_table import INPUTS, ROLES
 from tire_eucb.pipeline.inputs import ImuInput, JointStateInput, OdometryInput
 from tire_eucb.pipeline.output_topics import bag_topic
@@ -58,6 +59,11 @@ EXPECTED_TYPES: dict[str, str] = {
     **{f"truth_forces_{w}": WRENCH_STAMPED for w in WHEEL_NAMES},
 }
 """Message type each role must have."""
+
+TF_STATIC = "/tf_static"
+"""The static transforms' topic: the IMU's frame may be among them."""
+TF_MESSAGE = "tf2_msgs/msg/TFMessage"
+"""Its type."""
 
 _STORAGE_SUFFIXES = (".mcap", ".db3")
 
@@ -271,6 +277,27 @@ class BagReader:
             self.stopped = self._unreadable(err, last_log)
         else:
             self.stopped = self._short(list(connections), last_log)
+
+    def static_transforms(self) -> list[StaticTransform]:
+        """The rotations of the bag's /tf_static (``tf2_msgs/msg/TFMessage``), in log-time order.
+
+        Read in a pass of their own before the inputs, so that the IMU's first sample finds
+        its frame whenever the recording has it. A message that does not deserialise, or a
+        storage error, ends this pass with a warning; the inputs are read as ever.
+        """
+        connections = [c for c in self._connections if c.topic == TF_STATIC and c.msgtype == TF_MESSAGE]
+        found: list[StaticTransform] = []
+        try:
+            for _, _, raw in self._storage.messages(connections) if connections else ():
+                msg: Any = TYPESTORE.deserialize_cdr(raw, TF_MESSAGE)  # a ROS message, at the bag boundary
+                for t in msg.transforms:
+                    q = t.transform.rotation
+                    found.append(StaticTransform(t.header.frame_id, t.child_frame_id, (q.x, q.y, q.z, q.w)))
+        except Exception as err:  # a damaged /tf_static costs the transforms after it, not the replay
+            self.warnings.append(
+                f"{self.path}: {TF_STATIC} unreadable ({_one_line(err)}); kept {len(found)} transforms"
+            )
+        return found
 
     def present(self, role: str) -> bool:
         """The bag has the role's topic with the expected type."""

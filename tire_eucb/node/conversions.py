@@ -20,6 +20,7 @@ from sensor_msgs.msg import Imu, JointState
 
 from tire_eucb.estimation.report import EstimateReport
 from tire_eucb.pipeline.diagnostics import DiagnosticRecord
+from tire_eucb.pipeline.imu_frame import StaticTransform
 from tire_eucb.pipeline.inputs import ImuInput, JointStateInput, OdometryInput, PipelineInput
 from tire_eucb.pipeline.pipeline import WheelForces
 
@@ -70,6 +71,22 @@ def imu_input(msg: Imu) -> ImuInput:
         frame_id=msg.header.frame_id,
         orientation=(q.x, q.y, q.z, q.w) if given else None,
     )
+
+
+TF_MESSAGE = "tf2_msgs/msg/TFMessage"
+"""The type of /tf_static."""
+
+
+def static_transforms(msg: Any) -> list[StaticTransform]:
+    """The rotations of a ``tf2_msgs/TFMessage`` (/tf_static), one per transform."""
+    return [
+        StaticTransform(
+            parent=t.header.frame_id,
+            child=t.child_frame_id,
+            rotation=(t.transform.rotation.x, t.transform.rotation.y, t.transform.rotation.z, t.transform.rotation.w),
+        )
+        for t in msg.transforms
+    ]
 
 
 CONVERTERS: dict[str, Callable[[Any], PipelineInput]] = {

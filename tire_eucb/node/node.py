@@ -10,6 +10,9 @@ its rate and computes the forces. This node only publishes what comes back:
 * ``friction`` (``geometry_msgs/Vector3Stamped``, x = mu_x, y = mu_y) on each
   filter step, stamped with the input that stepped it, in the body frame
   (the latest odom ``child_frame_id``);
+* reads ``/tf_static`` (transient local) for the IMU's frame when ``tf2_msgs`` can be
+  imported (it has no PyPI wheel: without a ROS install the node says so once and in
+  ``/diagnostics``, and the IMU's mount comes from the ``imu.mount_*`` parameters);
 * ``/diagnostics`` every ``diagnostics.period`` of wall time
   (:mod:`tire_eucb.pipeline.diagnostics`, ages at the node clock, so with
   ``use_sim_time`` at the ``/clock`` time), and the node's intake
@@ -32,6 +35,7 @@ time; the pipeline resets itself on a confirmed backwards jump of the stamps.
 
 from __future__ import annotations
 
+import importlib.util
 import time
 from collections.abc import Callable
 from pathlib import Path
@@ -53,11 +57,13 @@ from rclpy.timer import Timer
 from tire_eucb.errors import ParameterError
 from tire_eucb.node.conversions import (
     CONVERTERS,
+    TF_MESSAGE,
     diagnostic_array,
     fill_wrenches,
     friction_message,
     message_class,
     stamp_seconds,
+    static_transforms,
 )
 from tire_eucb.node.intake import Intake
 from tire_eucb.node.parameters import declare_parameters, updated_values
@@ -71,6 +77,12 @@ from tire_eucb.pipeline.pipeline import Fed, Pipeline, StepResult
 
 OUTPUT_DEPTH = 100
 """Queue depth of the output publishers (reliable): room for a burst of 1 kHz wheel speeds."""
+
+TF_STATIC_TOPIC = "/tf_static"
+"""The static transforms (tf2's latched topic); the IMU's frame may be among them."""
+
+TF_STATIC_DEPTH = 100
+"""Queue depth of /tf_static: every static transform of a robot, sent at once by each publisher."""
 
 SEQUENCE_UNSUPPORTED = 2**64 - 1
 """``RMW_MESSAGE_INFO_SEQUENCE_NUMBER_UNSUPPORTED``: the RMW gives no sequence number."""
@@ -112,6 +124,7 @@ class TireEucbNode(Node):
         self._diagnostics_publisher = self.create_publisher(DiagnosticArray, DIAGNOSTICS_TOPIC, 10)
         self._input_subscriptions: list[Subscription] = []
         self._subscribe()
+        self._tf_static = self._subscribe_tf_static()
         self._diagnostics_timer = self._start_diagnostics()
         self._jump_handler = self.get_clock().create_jump_callback(
             JumpThreshold(min_forward=None, min_backward=Duration(nanoseconds=-1), on_clock_change=False),
@@ -157,6 +170,29 @@ class TireEucbNode(Node):
             return self.create_subscription(kind, topic, take, qos, event_callbacks=events)  # type: ignore[arg-type]
         except UnsupportedEventTypeError:  # an RMW without the message-lost event: the rest still counts
             return self.create_subscription(kind, topic, take, qos)  # type: ignore[arg-type]  # as above
+
+    def _subscribe_tf_static(self) -> Subscription | None:
+        """/tf_static, latched (transient local), for the IMU's frame; None when tf2_msgs cannot be imported."""
+        if importlib.util.find_spec(TF_MESSAGE.split("/")[0]) is None:
+            self._pipeline.tf_static = "not read: tf2_msgs is not importable"
+            Node.get_logger(self).warning(
+                "tf2_msgs is not importable (it has no PyPI wheel; source a ROS install to get it): /tf_static is "
+                "not read, the IMU's rotation into frames.base comes from imu.mount_roll, mount_pitch, mount_yaw"
+            )
+            return None
+        qos = QoSProfile(
+            reliability=ReliabilityPolicy.RELIABLE,
+            history=HistoryPolicy.KEEP_LAST,
+            depth=TF_STATIC_DEPTH,
+            durability=DurabilityPolicy.TRANSIENT_LOCAL,
+        )
+        self._pipeline.tf_static = f"subscribed to {TF_STATIC_TOPIC}"
+
+        def on_tf_static(msg: Any) -> None:
+            for transform in static_transforms(msg):
+                self._pipeline.add_static_transform(transform)
+
+        return self.create_subscription(message_class(TF_MESSAGE), TF_STATIC_TOPIC, on_tf_static, qos)
 
     def _intake_settings(self) -> tuple[dict[str, float], float, float]:
         values = self._values
@@ -225,6 +261,8 @@ class TireEucbNode(Node):
             self._warn(f"{topic}: {reason_kind(result.dropped)}", f"{topic}: dropped: {result.dropped}")
         if result.withheld is not None:
             self._warn(f"forces: {reason_kind(result.withheld)}", f"no forces: {result.withheld}")
+        if result.warning is not None:
+            self._warn(reason_kind(result.warning), result.warning)
         if result.forces is not None:
             fill_wrenches(self._wrenches, result.forces, stamp, self.config.wheel_frames)
             for publisher, msg in zip(self._force_publishers, self._wrenches, strict=True):

@@ -69,11 +69,22 @@ def check_odometry(msg: OdometryInput, config: PipelineConfig) -> str | None:
 
 
 def check_imu(msg: ImuInput, config: PipelineConfig) -> str | None:
-    """Why an imu message is unusable, or None."""
+    """Why an imu message is unusable, or None.
+
+    ``a_z`` may be NaN (a record that has none); a given orientation must be a finite, non-zero quaternion.
+    """
     limits = config.limits
-    return _bad_values("imu acceleration", [msg.ax, msg.ay], limits.max_acceleration) or _bad_values(
-        "imu yaw rate", [msg.yaw_rate], limits.max_yaw_rate
+    accelerations = [msg.ax, msg.ay] + ([] if math.isnan(msg.az) else [msg.az])
+    reason = (
+        _bad_values("imu acceleration", accelerations, limits.max_acceleration)
+        or _bad_values("imu yaw rate", [msg.yaw_rate], limits.max_yaw_rate)
+        or _bad_values("imu roll or pitch rate", [msg.roll_rate, msg.pitch_rate], limits.max_yaw_rate)
     )
+    if reason is None and msg.orientation is not None:
+        norm = math.sqrt(sum(c * c for c in msg.orientation))
+        if not math.isfinite(norm) or norm < 1e-6:
+            return f"non-finite or zero imu orientation {msg.orientation!r}"
+    return reason
 
 
 def _bad_values(what: str, values: list[float], limit: float) -> str | None:

@@ -20,6 +20,8 @@ from tire_eucb.estimation.force_models import ForceModel
 from tire_eucb.estimation.settings import EstimatorSettings, node_parameters
 from tire_eucb.models.brush_tire import BrushTire, load_brush_tire
 from tire_eucb.package_files import shipped_file
+from tire_eucb.pipeline.gravity import GravitySettings
+from tire_eucb.pipeline.imu_frame import ImuMount
 from tire_eucb.pipeline.input_table import INPUTS
 from tire_eucb.pipeline.parameters import ParameterValue, as_names, as_number, check_values
 from tire_eucb.vehicle.parameters import VehicleParameters
@@ -75,6 +77,10 @@ class PipelineConfig:
     """Plausibility limits of the inputs."""
     time_jump: float
     """A stamp older than the last by more than this resets the pipeline [s]."""
+    imu_mount: ImuMount
+    """Where the IMU sits: base frame, the mount's frame and rotation (:mod:`.imu_frame`)."""
+    gravity: GravitySettings
+    """The grade estimate and the mount levelling (:mod:`.gravity`)."""
     values: dict[str, ParameterValue]
     """The checked parameter values it was built from."""
 
@@ -128,6 +134,8 @@ def pipeline_config(values: Mapping[str, Any], source: str = "parameters") -> Pi
             f"parameter 'time_jump' ({v['time_jump']}) must exceed every input timeout "
             f"(timeouts.{slowest} is {timeouts[slowest]}): after a jump the inputs from before it must be stale"
         )
+    if not v["frames.base"]:
+        raise ParameterError("parameter 'frames.base' must name the vehicle's base frame, got ''")
     # each value checked against its ParameterSpec; EstimatorSettings checks the set again
     settings_values: dict[str, Any] = {}
     for p in node_parameters():
@@ -150,5 +158,13 @@ def pipeline_config(values: Mapping[str, Any], source: str = "parameters") -> Pi
         timeouts=timeouts,
         limits=InputLimits(**{f.name: as_number(v[f"limits.{f.name}"]) for f in fields(InputLimits)}),
         time_jump=as_number(v["time_jump"]),
+        imu_mount=ImuMount(
+            base_frame=str(v["frames.base"]),
+            imu_frame=str(v["imu.frame"]),
+            roll=as_number(v["imu.mount_roll"]),
+            pitch=as_number(v["imu.mount_pitch"]),
+            yaw=as_number(v["imu.mount_yaw"]),
+        ),
+        gravity=GravitySettings(grade_time=as_number(v["imu.grade_time"]), level_time=as_number(v["imu.level_time"])),
         values=v,
     )

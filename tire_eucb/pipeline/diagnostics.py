@@ -25,6 +25,13 @@ may come in their own joint_states messages), ``odom`` and ``imu``
     are stopped (an input they depend on is stale) or when the tyre model gave a
     non-finite force since the previous snapshot; WARN when forces were withheld
     since then for another reason; else OK.
+``<node>: imu frame``
+    the latest frame_id, how it was rotated into the base frame (base frame, /tf_static,
+    the mount parameters, or unknown), where /tf_static comes from, the samples of each
+    unknown frame_id, the verdict on gravity with the mean specific force, the grade
+    estimate and the residual mount tilt (:mod:`.imu_frame`, :mod:`.gravity`). WARN when
+    samples of an unknown frame_id came since the previous snapshot, or the mean specific
+    force is not along +z (the IMU mounted turned); else OK.
 
 "Since the previous snapshot" compares with ``previous``, the snapshot of the
 last report; without one (the first report), with zero counts. Counts in the
@@ -43,7 +50,8 @@ import numpy as np
 from tire_eucb.estimation.force_models import aligning_moment_unavailable
 from tire_eucb.estimation.report import EstimateReport
 from tire_eucb.pipeline.config import PipelineConfig
-from tire_eucb.pipeline.health import NON_FINITE_FORCE, InputStatus, PipelineHealth
+from tire_eucb.pipeline.gravity import TURNED
+from tire_eucb.pipeline.health import NON_FINITE_FORCE, ImuHealth, InputStatus, PipelineHealth
 from tire_eucb.pipeline.input_table import MONITORS, monitor_timeouts
 from tire_eucb.pipeline.parameters import NODE_NAME
 
@@ -96,7 +104,7 @@ def diagnostic_statuses(
     Returns
     -------
     list of DiagnosticRecord
-        One per monitor of :data:`~.input_table.MONITORS`, then the estimator, then the forces.
+        One per monitor of :data:`~.input_table.MONITORS`, then the estimator, the forces, the imu frame.
     """
     timeouts = monitor_timeouts(config.timeouts)
     records = [
@@ -112,7 +120,31 @@ def diagnostic_statuses(
     new_non_finite = health.forces_withheld.get(NON_FINITE_FORCE, 0) - _withheld(previous).get(NON_FINITE_FORCE, 0)
     records.append(_estimator_status(health, config, new_non_finite > 0, node_name))
     records.append(_forces_status(health, previous, node_name, _aligning_moment(config)))
+    records.append(_imu_status(health.imu, None if previous is None else previous.imu, node_name))
     return records
+
+
+def _imu_status(imu: ImuHealth, previous: ImuHealth | None, node_name: str) -> DiagnosticRecord:
+    name = f"{node_name}: imu frame"
+    tilt = "not estimated" if imu.tilt is None else f"{imu.tilt[0]:.6g}, {imu.tilt[1]:.6g}"
+    values = [
+        ("frame_id", "none yet" if imu.frame_id is None else imu.frame_id or "(empty)"),
+        ("rotation", imu.rotation),
+        ("tf_static", imu.tf_static),
+        ("unknown frame samples", str(sum(imu.unknown.values()))),
+        *((f"unknown frame: {frame}", str(count)) for frame, count in sorted(imu.unknown.items())),
+        ("gravity", imu.gravity),
+        ("grade x, y [m/s^2]", f"{imu.grade[0]:.6g}, {imu.grade[1]:.6g}"),
+        ("mount tilt roll, pitch [rad]", tilt),
+    ]
+    old = {} if previous is None else previous.unknown
+    recent = [frame for frame, count in sorted(imu.unknown.items()) if count > old.get(frame, 0)]
+    if recent:
+        frames = ", ".join(repr(frame) for frame in recent)
+        return DiagnosticRecord(name, Level.WARN, f"frame_id {frames} unknown: used unrotated", node_name, values)
+    if imu.gravity == TURNED:
+        return DiagnosticRecord(name, Level.WARN, imu.gravity_text, node_name, values)
+    return DiagnosticRecord(name, Level.OK, f"{imu.rotation}; {imu.gravity_text}", node_name, values)
 
 
 def _withheld(health: PipelineHealth | None) -> Mapping[str, int]:

@@ -114,6 +114,30 @@ class PipelineHealth:
     """Pipeline resets so far (time jumps and reconfigurations)."""
     estimate: EstimateReport | None
     """The latest filter report, None before the first step."""
+    imu: ImuHealth
+    """The IMU's frame and gravity."""
+
+
+@dataclass(frozen=True)
+class ImuHealth:
+    """How the IMU's samples are taken into the base frame (:mod:`.imu_frame`, :mod:`.gravity`)."""
+
+    frame_id: str | None
+    """The latest sample's ``header.frame_id``, None before the first."""
+    rotation: str
+    """How it was rotated into the base frame."""
+    unknown: dict[str, int]
+    """Samples so far per frame_id that nothing covers (used unrotated)."""
+    tf_static: str
+    """Where /tf_static comes from, and how many transforms are known."""
+    gravity: str
+    """The verdict on gravity (:data:`.gravity.PRESENT` ...)."""
+    gravity_text: str
+    """The verdict in a sentence."""
+    grade: tuple[float, float]
+    """Estimated gravity components along the base frame's x, y [m/s^2]."""
+    tilt: tuple[float, float] | None
+    """Residual mount roll and pitch removed [rad], None when not estimated."""
 
 
 def reason_kind(reason: str) -> str:

@@ -111,6 +111,18 @@ PARAMETERS: tuple[ParameterSpec, ...] = (
                   "road-wheel steer joints FL, FR in joint_states (position, rad, left positive)", length=2),
     ParameterSpec("frames.wheels", tuple(f"wheel_{w}" for w in WHEEL_NAMES),
                   "header.frame_id of tire_forces/fl, fr, rl, rr", length=4),
+    ParameterSpec("frames.base", "base_link", "the vehicle's base frame (REP-103: x forward, y left, z up), "
+                  "into which the imu samples are rotated"),
+    ParameterSpec("imu.frame", "imu_link", "the imu frame_id the mount rotation imu.mount_* describes"),
+    ParameterSpec("imu.mount_roll", 0.0, "mount rotation frames.base -> imu.frame about x, as "
+                  "static_transform_publisher's --roll; /tf_static takes precedence [rad]", -math.pi, math.pi),
+    ParameterSpec("imu.mount_pitch", 0.0, "likewise about y (--pitch) [rad]", -math.pi, math.pi),
+    ParameterSpec("imu.mount_yaw", 0.0, "likewise about z (--yaw); v_base = Rz(yaw) Ry(pitch) Rx(roll) v_imu "
+                  "[rad]", -math.pi, math.pi),
+    ParameterSpec("imu.grade_time", 2.0, "time constant of the grade estimate (odometry dv/dt against the "
+                  "specific force) that takes gravity out of the velocity propagation; 0: none [s]", 0.0, 600.0),
+    ParameterSpec("imu.level_time", 0.0, "straight steady driving averaged to estimate and remove the residual "
+                  "mount roll and pitch from the mean specific force; 0: not estimated [s]", 0.0, 36000.0),
     ParameterSpec("vehicle.mass", 1500.0, "total mass [kg]", 50.0, 100000.0),
     ParameterSpec("vehicle.yaw_inertia", 2700.0, "yaw moment of inertia about the CG [kg m^2]", 1.0, 1.0e6),
     ParameterSpec("vehicle.l_f", 1.2, "CG to front axle [m]", 0.05, 20.0),

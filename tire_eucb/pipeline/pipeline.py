@@ -11,10 +11,15 @@ each input and, on each wheel-speed message:
    (within their timeouts); if one is not, no output, and the reason is counted
    (a stale input stops what depends on it);
 2. builds the :class:`~tire_eucb.estimation.measurement.VehicleMeasurement`:
-   ``v_x, v_y`` from odom, moved to the message's stamp with the IMU's accelerations
-   (:func:`_velocity_at`), yaw rate from the IMU's gyro (the direct sensor,
-   at its higher rate), ``a_x, a_y`` from the IMU, steer angles and spin speeds
-   from joint_states;
+   ``v_x, v_y`` from odom, moved to the message's stamp with the IMU's kinematic
+   accelerations (:func:`_velocity_at`, :mod:`.gravity`), yaw rate from the IMU's gyro
+   (the direct sensor, at its higher rate), ``a_x, a_y`` the IMU's specific force, steer
+   angles and spin speeds from joint_states. Each IMU sample is first rotated from its
+   ``frame_id`` into the base frame (:mod:`.imu_frame`) and, when estimated, levelled by
+   the residual mount tilt (:mod:`.gravity`). The IMU's value at the wheel-speed stamp is
+   its latest sample at or before it (zero-order hold, at most one IMU period old): the
+   stamp order lets a sample stamped after the wheel speeds in only after them, so
+   interpolating to the stamp would delay every force by up to an IMU period;
 3. computes the four wheels' slips and forces with the friction estimated so far
    (the filter's own measurement model, so the published forces are the ones the
    filter explains the accelerations with) and returns them with the message's stamp,
@@ -63,7 +68,9 @@ from tire_eucb.estimation.report import EstimateReport
 from tire_eucb.estimation.ukf import FrictionEstimator
 from tire_eucb.pipeline.checks import holds_configured_joints
 from tire_eucb.pipeline.config import PipelineConfig
-from tire_eucb.pipeline.health import NON_FINITE_FORCE, InputMonitor, PipelineHealth, reason_kind
+from tire_eucb.pipeline.gravity import Gravity
+from tire_eucb.pipeline.health import NON_FINITE_FORCE, ImuHealth, InputMonitor, PipelineHealth, reason_kind
+from tire_eucb.pipeline.imu_frame import IDENTITY, ImuFrames, StaticTransform
 from tire_eucb.pipeline.input_table import STEER, input_spec, monitor_timeouts
 from tire_eucb.pipeline.inputs import ImuInput, JointStateInput, OdometryInput, PipelineInput
 from tire_eucb.pipeline.ordering import StampOrder
@@ -122,6 +129,9 @@ class StepResult:
     """The message's stamp jumped (module docstring): held until the next message decides."""
     discarded: tuple[str, str] | None = None
     """``(topic, reason)`` of the held messages this one showed to be outliers, dropped (the last of them)."""
+    warning: str | None = None
+    """What an accepted imu message showed, to log (throttled by kind): a frame_id not known
+    (:mod:`.imu_frame`), or, once each, the frame assumed and the verdict on gravity (:mod:`.gravity`)."""
 
 
 @dataclass(frozen=True, slots=True)
@@ -156,18 +166,26 @@ class Pipeline:
         one (odometry's ``child_frame_id``)."""
         self._order: StampOrder[_Due] = StampOrder()
         self._jumps = StampJumps()
+        self.static_transforms: dict[str, StaticTransform] = {}
+        """The /tf_static transforms known, by child frame (kept across resets: /tf_static is sent once)."""
+        self.tf_static = "not read"
+        """Where the transforms come from, for ``/diagnostics`` (set by the node or the replay)."""
+        self.imu_frames = ImuFrames(config.imu_mount, self.static_transforms)
         self._configure(config)
 
     def _configure(self, config: PipelineConfig) -> None:
         self.config = config
         self.estimator = FrictionEstimator(config.vehicle, config.tire, config.settings, config.force_model)
         self._moment = wheel_moment(config.force_model_name, config.tire)  # the force model's M_z and the tyre's a
+        self.imu_frames.configure(config.imu_mount)
+        self.gravity = Gravity(config.gravity)
         for topic, timeout in monitor_timeouts(config.timeouts).items():
             self.monitors[topic].timeout = timeout
         self._clear()
 
     def _clear(self) -> None:
         self._latest: dict[str, PipelineInput] = {}
+        self._imu_rotation = IDENTITY
         self._steer: tuple[float, float] | None = None
         self._last_filter_stamp: float | None = None
         self._pending: tuple[float, VehicleMeasurement, StepContext] | None = None
@@ -197,6 +215,10 @@ class Pipeline:
         """Forget the filter and the latest inputs (a confirmed jump back of the stamps); the counts stay."""
         self.resets += 1
         self._configure(self.config)
+
+    def add_static_transform(self, transform: StaticTransform) -> None:
+        """Take one /tf_static transform: the IMU's frame may hang below the base frame (:mod:`.imu_frame`)."""
+        self.imu_frames.add_transform(transform)
 
     def feed(self, msg: PipelineInput, source: T, frame: str = "") -> Iterator[Fed[T]]:
         """Take one input message in arrival order: the messages it lets through, in stamp order.
@@ -297,6 +319,20 @@ class Pipeline:
             filter_steps=self.filter_steps,
             resets=self.resets,
             estimate=self.latest_estimate,
+            imu=self._imu_health(),
+        )
+
+    def _imu_health(self) -> ImuHealth:
+        frames, gravity = self.imu_frames, self.gravity
+        return ImuHealth(
+            frame_id=frames.frame_id,
+            rotation=frames.source,
+            unknown=dict(frames.unknown),
+            tf_static=f"{self.tf_static}; {len(self.static_transforms)} transforms",
+            gravity=gravity.verdict,
+            gravity_text=gravity.describe(),
+            grade=(float(gravity.offset[0]), float(gravity.offset[1])),
+            tilt=gravity.tilt,
         )
 
     def _stamp_problem(self, topic: str, stamp: float) -> str | None:
@@ -319,8 +355,16 @@ class Pipeline:
         if problem is not None:
             return self._drop(topic, problem)
         self.monitors[topic].accept(msg.stamp)
-        self._latest[topic] = msg
-        return StepResult()
+        if isinstance(msg, OdometryInput):
+            self.gravity.odometry(msg)
+            self._latest[topic] = msg
+            return StepResult()
+        assert isinstance(msg, ImuInput)
+        base, frame_warning = self.imu_frames.to_base(msg)
+        self._imu_rotation = self.imu_frames.rotation
+        sample, gravity_warning = self.gravity.take(base)
+        self._latest[topic] = sample
+        return StepResult(warning=frame_warning or gravity_warning)
 
     def _joint_states(self, msg: JointStateInput) -> StepResult:
         config = self.config
@@ -349,7 +393,7 @@ class Pipeline:
             return self._withhold(withheld, reason_kind(withheld))
         odom, imu, steer = self._latest.get("odom"), self._latest.get("imu"), self._steer
         assert isinstance(odom, OdometryInput) and isinstance(imu, ImuInput) and steer is not None  # fresh: received
-        vx, vy = _velocity_at(odom, imu, t)
+        vx, vy = _velocity_at(odom, self.gravity.kinematic(imu, self._imu_rotation), imu.yaw_rate, t)
         measurement = VehicleMeasurement(
             vx=vx, vy=vy, yaw_rate=imu.yaw_rate, steer=steer, wheel_speeds=speeds, ax=imu.ax, ay=imu.ay
         )
@@ -395,15 +439,15 @@ class Pipeline:
         return None
 
 
-def _velocity_at(odom: OdometryInput, imu: ImuInput, t: float) -> tuple[float, float]:
-    """The body velocity moved from the odometry's stamp to ``t`` with the IMU's accelerations.
+def _velocity_at(odom: OdometryInput, acceleration: tuple[float, float], r: float, t: float) -> tuple[float, float]:
+    """The body velocity moved from the odometry's stamp to ``t`` with the IMU's kinematic acceleration.
 
     Planar rigid-body kinematics in the rotating body frame: ``dv_x/dt = a_x + r v_y``,
-    ``dv_y/dt = a_y - r v_x`` (the accelerometer's specific force is the acceleration
-    of the CG on a level road). Odometry at 50 Hz is up to 20 ms older than a 100 Hz
-    wheel-speed message; braking at 0.5 g that is 0.1 m/s, a quarter of a 2 % slip at
-    20 m/s, so the step matters for the slips.
+    ``dv_y/dt = a_y - r v_x``, ``a`` the kinematic acceleration (the specific force less
+    gravity, :meth:`.gravity.Gravity.kinematic`). Odometry at 20-50 Hz is up to 50 ms older than a 100 Hz
+    wheel-speed message; braking at 0.5 g that is 0.25 m/s, a 1.2 % slip at 20 m/s, so the
+    step matters for the slips.
     """
     dt = t - odom.stamp
-    r = imu.yaw_rate
-    return odom.vx + (imu.ax + r * odom.vy) * dt, odom.vy + (imu.ay - r * odom.vx) * dt
+    ax, ay = acceleration
+    return odom.vx + (ax + r * odom.vy) * dt, odom.vy + (ay - r * odom.vx) * dt

@@ -287,6 +287,10 @@ def replay_bag(
         ):
             outputs = ReplayOutputs(staged.staging, config.wheel_frames)
             state = _Replay(config, outputs, span)
+            transforms = reader.static_transforms()
+            for transform in transforms:
+                state.pipeline.add_static_transform(transform)
+            state.pipeline.tf_static = "read from the bag" if transforms else "none in the bag"
             bar = ProgressBar(f"replay {bag.name}") if progress else None
             start, last_draw = reader.start_time, 0.0
             try:
