@@ -261,8 +261,8 @@ class TireEucbNode(Node):
             self._warn(f"{topic}: {reason_kind(result.dropped)}", f"{topic}: dropped: {result.dropped}")
         if result.withheld is not None:
             self._warn(f"forces: {reason_kind(result.withheld)}", f"no forces: {result.withheld}")
-        if result.warning is not None:
-            self._warn(reason_kind(result.warning), result.warning)
+        for warning in result.warnings:
+            self._warn(reason_kind(warning), warning)
         if result.forces is not None:
             fill_wrenches(self._wrenches, result.forces, stamp, self.config.wheel_frames)
             for publisher, msg in zip(self._force_publishers, self._wrenches, strict=True):

@@ -129,7 +129,7 @@ class StepResult:
     """The message's stamp jumped (module docstring): held until the next message decides."""
     discarded: tuple[str, str] | None = None
     """``(topic, reason)`` of the held messages this one showed to be outliers, dropped (the last of them)."""
-    warning: str | None = None
+    warnings: tuple[str, ...] = ()
     """What an accepted imu message showed, to log (throttled by kind): a frame_id not known
     (:mod:`.imu_frame`), or, once each, the frame assumed and the verdict on gravity (:mod:`.gravity`)."""
 
@@ -364,7 +364,7 @@ class Pipeline:
         self._imu_rotation = self.imu_frames.rotation
         sample, gravity_warning = self.gravity.take(base)
         self._latest[topic] = sample
-        return StepResult(warning=frame_warning or gravity_warning)
+        return StepResult(warnings=tuple(w for w in (frame_warning, gravity_warning) if w is not None))
 
     def _joint_states(self, msg: JointStateInput) -> StepResult:
         config = self.config
