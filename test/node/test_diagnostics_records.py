@@ -33,6 +33,7 @@ def test_fresh_inputs_and_a_running_filter_are_ok(pipeline):
     assert [r.name for r in records] == [f"tire_eucb_node: input {t}" for t in MONITORS] + [
         "tire_eucb_node: friction estimator",
         "tire_eucb_node: tire forces",
+        "tire_eucb_node: imu frame",
     ]
     parts = _by_part(records)
     for topic in MONITORS:
@@ -45,6 +46,9 @@ def test_fresh_inputs_and_a_running_filter_are_ok(pipeline):
     assert {"mu_x", "mu_y", "mu_x std", "mu_y std", "mu_x excitation", "filter steps", "resets"} <= set(estimator)
     assert parts["tire forces"].level == Level.OK
     assert dict(parts["tire forces"].values)["published"] == "50"
+    imu = parts["imu frame"]
+    assert imu.level == Level.OK and imu.message.startswith("empty frame_id: base frame assumed; no linear")
+    assert dict(imu.values)["frame_id"] == "(empty)" and dict(imu.values)["unknown frame samples"] == "0"
 
 
 def test_stale_inputs_stop_the_forces_and_drops_warn_once(pipeline):
@@ -70,4 +74,6 @@ def test_a_frozen_filter_warns_and_a_non_finite_force_is_an_error(pipeline):
     assert parts["friction estimator"].level == Level.ERROR
     assert parts["tire forces"].level == Level.ERROR
     empty = Pipeline(pipeline.config).health(0.0)
-    assert all(r.level == Level.STALE for r in diagnostic_statuses(empty, pipeline.config)[:-1])
+    *inputs_and_filter, _forces, imu = diagnostic_statuses(empty, pipeline.config)
+    assert all(r.level == Level.STALE for r in inputs_and_filter)
+    assert imu.level == Level.OK and dict(imu.values)["frame_id"] == "none yet"
