@@ -98,3 +98,5 @@ def test_a_wrong_frame_id_is_counted_and_named_in_the_results_diagnostics(tmp_pa
     assert statuses and all(level == 1 and "'imu_wrong' unknown" in message for level, message, _ in statuses)
     assert statuses[-1][2]["unknown frame: imu_wrong"] == statuses[-1][2]["unknown frame samples"]
     assert int(statuses[-1][2]["unknown frame samples"]) >= 190  # the last report, at 2 s of the 3
+    summary = (out / "summary.txt").read_text()
+    assert "warning: imu: frame_id 'imu_wrong' is neither 'base_link'" in summary and "(300 messages)" in summary

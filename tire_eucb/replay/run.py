@@ -34,7 +34,7 @@ from tire_eucb.output_rule import OutputFolder
 from tire_eucb.package_files import shipped_file
 from tire_eucb.pipeline.config import PipelineConfig, pipeline_config
 from tire_eucb.pipeline.diagnostics import diagnostic_statuses
-from tire_eucb.pipeline.health import PipelineHealth
+from tire_eucb.pipeline.health import PipelineHealth, reason_kind
 from tire_eucb.pipeline.input_table import ROLES
 from tire_eucb.pipeline.parameters import as_number, read_params_file
 from tire_eucb.pipeline.pipeline import Fed, Pipeline
@@ -149,6 +149,8 @@ class _Replay:
         self.next_diagnostics: float | None = None
         self.previous_health: PipelineHealth | None = None
         self.series: dict[str, BinnedSeries] = {}
+        self.imu_notes: dict[str, tuple[str, int]] = {}
+        """What the IMU's messages showed (:attr:`StepResult.warnings`) by kind: the first text and how often."""
 
     def _start(self, t: float) -> None:
         self.t0 = t
@@ -177,6 +179,10 @@ class _Replay:
         if self.t0 is None:
             self._start(stamp)
         self.stats.quality[fed.role].add(stamp_ns)
+        for warning in result.warnings:
+            kind = reason_kind(warning)
+            first, count = self.imu_notes.get(kind, (warning, 0))
+            self.imu_notes[kind] = (first, count + 1)
         forces = result.forces
         if forces is not None:
             self.outputs.write_forces(forces, stamp_ns, log_time)
@@ -379,7 +385,10 @@ def _finish(
         bag_seconds=processed,
         stretches=state.processed.stretches,
         counts=dict(reader.counts),
-        warnings=list(reader.warnings),
+        warnings=[
+            *reader.warnings,
+            *(f"{text}{f' ({n} messages)' if n > 1 else ''}" for text, n in state.imu_notes.values()),
+        ],
         health=state.pipeline.health(state.processed.last),
         score=score,
         outputs=names,
