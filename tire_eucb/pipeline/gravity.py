@@ -67,7 +67,11 @@ STRAIGHT_YAW_RATE = 0.02
 """Largest |r| of straight driving for the mount levelling [rad/s] (a 1 km radius at 20 m/s)."""
 
 STEADY_ACCELERATION = 0.3
-"""Largest |dv/dt| from the odometry of steady driving for the mount levelling [m/s^2]."""
+"""Largest |dv/dt| of the odometry, low-passed over :data:`STEADY_TIME`, in steady driving (levelling) [m/s^2]."""
+
+STEADY_TIME = 1.0
+"""Time constant of that low-pass [s]: the difference of two 20 Hz GNSS velocities of 0.02 m/s noise is 0.57 m/s^2
+of noise, 0.09 m/s^2 after it."""
 
 LEVEL_SPEED = 5.0
 """Least forward speed for the mount levelling [m/s]: below it the car stands, or idles over kerbs."""
@@ -105,6 +109,7 @@ class Gravity:
         self._interval = np.zeros(4)  # integrals of f_x, f_y, r and time since the last odometry message
         self._odom: OdometryInput | None = None
         self._accel: tuple[float, float] | None = None  # the last odometry interval's kinematic acceleration
+        self._steady = (0.0, 0.0)  # that, low-passed over STEADY_TIME
         self._said: set[str] = set()
 
     def take(self, sample: ImuInput) -> tuple[ImuInput, str | None]:
@@ -138,6 +143,11 @@ class Gravity:
         ax = (odom.vx - last.vx) / dt - r * vy  # planar kinematics in the rotating body frame
         ay = (odom.vy - last.vy) / dt + r * vx
         self._accel = (ax, ay)
+        weight = dt / (STEADY_TIME + dt)
+        self._steady = (
+            self._steady[0] + weight * (ax - self._steady[0]),
+            self._steady[1] + weight * (ay - self._steady[1]),
+        )
         if self.verdict == PRESENT and self.settings.grade_time > 0.0:
             sample = np.array([fx_dt / span - ax, fy_dt / span - ay])
             self.offset += dt / (self.settings.grade_time + dt) * (sample - self.offset)
@@ -199,7 +209,7 @@ class Gravity:
         odom, accel = self._odom, self._accel
         if odom is None or accel is None or odom.vx < LEVEL_SPEED or abs(yaw_rate) > STRAIGHT_YAW_RATE:
             return
-        if math.hypot(*accel) > STEADY_ACCELERATION:
+        if math.hypot(*self._steady) > STEADY_ACCELERATION:
             return
         first = self._level_time == 0.0
         self._level_time += dt
