@@ -198,3 +198,13 @@ def test_the_imu_value_at_the_wheel_stamp_is_the_latest_sample_at_or_before_it()
     np.testing.assert_array_equal(with_late.fz, without.fz)
     moved = forces_at_second_stamp(ImuInput(T0 + 0.005, 5.0, 1.0, 0.3))  # the test can fail: one before counts
     assert not np.array_equal(moved.fz, without.fz)
+
+
+def test_a_zero_filled_orientation_is_not_used_and_costs_no_message():
+    p = make_pipeline()
+    results = [
+        p.process(ImuInput(T0 + 0.01 * k, 0.3, 0.1, 0.0, G, orientation=(0.0, 0.0, 0.0, 0.0))) for k in range(200)
+    ]
+    assert all(r.dropped is None for r in results) and p.gravity.verdict == PRESENT
+    sample = ImuInput(T0 + 2.0, 0.3, 0.1, 0.0, G, orientation=(0.0, 0.0, 0.0, 0.0))
+    assert p.gravity.kinematic(sample, np.eye(3)) == (0.3, 0.1)  # no rotation: the grade estimate (0 so far)

@@ -71,20 +71,17 @@ def check_odometry(msg: OdometryInput, config: PipelineConfig) -> str | None:
 def check_imu(msg: ImuInput, config: PipelineConfig) -> str | None:
     """Why an imu message is unusable, or None.
 
-    ``a_z`` may be NaN (a record that has none); a given orientation must be a finite, non-zero quaternion.
+    ``a_z`` may be NaN (a record that has none). The orientation is not judged: one that is
+    no rotation (zero-filled by a driver that ignores REP-145's -1) is simply not used
+    (:meth:`.gravity.Gravity.kinematic`).
     """
     limits = config.limits
     accelerations = [msg.ax, msg.ay] + ([] if math.isnan(msg.az) else [msg.az])
-    reason = (
+    return (
         _bad_values("imu acceleration", accelerations, limits.max_acceleration)
         or _bad_values("imu yaw rate", [msg.yaw_rate], limits.max_yaw_rate)
         or _bad_values("imu roll or pitch rate", [msg.roll_rate, msg.pitch_rate], limits.max_yaw_rate)
     )
-    if reason is None and msg.orientation is not None:
-        norm = math.sqrt(sum(c * c for c in msg.orientation))
-        if not math.isfinite(norm) or norm < 1e-6:
-            return f"non-finite or zero imu orientation {msg.orientation!r}"
-    return reason
 
 
 def _bad_values(what: str, values: list[float], limit: float) -> str | None:
