@@ -114,11 +114,11 @@ class Gravity:
 
     def take(self, sample: ImuInput) -> tuple[ImuInput, str | None]:
         """A base-frame sample levelled by the residual mount tilt (when estimated), and a warning, or None."""
+        first = self._last_stamp is None
         dt = 0.0 if self._last_stamp is None else sample.stamp - self._last_stamp
         self._last_stamp = sample.stamp
         dt = dt if 0.0 < dt <= MAX_GAP else 0.0
         f = np.array([sample.ax, sample.ay, 0.0 if math.isnan(sample.az) else sample.az])
-        first = self._time == 0.0 and not self.mean.any()
         self._time += dt
         self.mean = f.copy() if first else self.mean + min(dt / MEAN_TIME, 1.0) * (f - self.mean)
         warning = self._judge(sample)
