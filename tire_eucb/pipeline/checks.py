@@ -69,10 +69,18 @@ def check_odometry(msg: OdometryInput, config: PipelineConfig) -> str | None:
 
 
 def check_imu(msg: ImuInput, config: PipelineConfig) -> str | None:
-    """Why an imu message is unusable, or None."""
+    """Why an imu message is unusable, or None.
+
+    ``a_z`` may be NaN (a record that has none). The orientation is not judged: one that is
+    no rotation (zero-filled by a driver that ignores REP-145's -1) is simply not used
+    (:meth:`.gravity.Gravity.kinematic`).
+    """
     limits = config.limits
-    return _bad_values("imu acceleration", [msg.ax, msg.ay], limits.max_acceleration) or _bad_values(
-        "imu yaw rate", [msg.yaw_rate], limits.max_yaw_rate
+    accelerations = [msg.ax, msg.ay] + ([] if math.isnan(msg.az) else [msg.az])
+    return (
+        _bad_values("imu acceleration", accelerations, limits.max_acceleration)
+        or _bad_values("imu yaw rate", [msg.yaw_rate], limits.max_yaw_rate)
+        or _bad_values("imu roll or pitch rate", [msg.roll_rate, msg.pitch_rate], limits.max_yaw_rate)
     )
 
 
