@@ -65,6 +65,12 @@ tire_eucb_node:
       relaxation_lateral: 0.4     # m; 0 turns the lag off
       standstill_speed: 1.0       # m/s, no update below: slips and steady-state tyre invalid
       per_axle: false             # one (mu_x, mu_y) per axle (4 states) instead of one for the car
+      # Honest friction (doc/honest_friction.md); each off by default, the measured choice in brackets.
+      demonstrated_friction_memory: 0.0 # s, lower bound from the friction the car uses, held this long; 0: off [1.5]
+      demonstrated_friction_margin: 0.5 # m/s^2, allowance for vibration and bias taken off before that bound
+      excitation_at_prior: false  # judge excitation at max(estimate, prior 0.7): a low estimate is no evidence [true]
+      model_error_correlation: 0.0 # s, the force model's error correlated this long inflates its R; 0: white
+      innovation_window: 0.0      # s, R raised to match the innovations over this window; 0: fixed R
 
     # Input time without a message after which an input is stale: the outputs that
     # depend on it stop and /diagnostics reports it; they resume when data returns.

@@ -1,13 +1,43 @@
-"""What the estimator says after each step."""
+"""What the estimator says after each step, and the regime each friction state is in."""
 
 from __future__ import annotations
 
 from dataclasses import dataclass
+from enum import Enum
 
 import numpy as np
 from numpy.typing import NDArray
 
 FloatArray = NDArray[np.float64]
+
+
+class Regime(Enum):
+    """What a step did to one friction state (:attr:`EstimateReport.regimes`), in the order that names it.
+
+    The first that applies names the state's regime: a step that rejected its input is
+    ``rejected`` for every state, and so on down to ``updated``.
+    """
+
+    REJECTED = "rejected"
+    """The input was not finite (or the model's prediction was not): ignored."""
+    RESET = "reset"
+    """Time went backwards: the filter started again from the prior."""
+    STANDSTILL = "standstill"
+    """Below the standstill speed: no update."""
+    GATED = "gated"
+    """The innovation failed the gate: no update."""
+    AT_LOWER_BOUND = "at_lower_bound"
+    """The estimate sits at the friction the car demonstrably uses (:mod:`.demonstrated_friction`):
+    the measurement says at least this much, and the model would read less."""
+    FROZEN = "frozen"
+    """Held: the measurement does not excite the state enough to observe it; its variance grows back
+    towards the prior's."""
+    UPDATED = "updated"
+    """The measurement updated the state."""
+
+
+STEP_REGIMES = (Regime.REJECTED, Regime.RESET, Regime.STANDSTILL, Regime.GATED)
+"""The regimes of a whole step: every state is in them alike."""
 
 
 @dataclass(frozen=True)
@@ -59,3 +89,21 @@ class EstimateReport:
     """Mahalanobis distance of the innovation [-] (its square is gated); NaN when no update was tried."""
     resets: int
     """Re-initialisations so far."""
+    lower_bound: FloatArray
+    """Per state: the friction the car demonstrably uses (:mod:`.demonstrated_friction`), the floor of
+    the estimate [-]; zeros when that bound is off."""
+    regimes: tuple[Regime, ...]
+    """Per state, what this step did to it (:class:`Regime`)."""
+
+    @property
+    def regime(self) -> Regime:
+        """The step's regime.
+
+        What the step did (rejected, reset, standstill, gated), or else, of its states'
+        regimes, ``updated`` if any was updated, ``at_lower_bound`` if any sits at its bound,
+        else ``frozen``.
+        """
+        for regime in (*STEP_REGIMES, Regime.UPDATED, Regime.AT_LOWER_BOUND):
+            if regime in self.regimes:
+                return regime
+        return Regime.FROZEN

@@ -182,13 +182,57 @@ class EstimatorSettings:
     per_axle: bool = setting(False, "one (mu_x, mu_y) pair per axle instead of one for the vehicle")
     """One (mu_x, mu_y) pair per axle (4 states) instead of one for the vehicle (2 states)
     (:mod:`tire_eucb.estimation.state`)."""
+    demonstrated_friction_memory: float = setting(
+        0.0, "memory of the demonstrated-friction lower bound [s]; 0: no bound", 0.0, 60.0
+    )
+    """Memory of the lower bound from the friction the car demonstrably uses [s]
+    (:mod:`.demonstrated_friction`); 0 turns the bound off (the default keeps the filter as it was).
+
+    The estimate and the sigma points the model sees never go below the largest utilisation of
+    the last ``memory`` seconds: the road the car is on now, not the corner of a minute ago.
+    1.5 s (measured, ``doc/honest_friction.md``) keeps a brake pulse's or a lane change's use
+    through the next, and lets go of a dry corner's well within the settling time a wet patch needs."""
+    demonstrated_friction_margin: float = setting(
+        0.5, "acceleration allowance taken off before the demonstrated friction [m/s^2]", 0.0, 20.0
+    )
+    """Allowance taken off each low-passed acceleration's magnitude before it counts as used friction
+    [m/s^2] (:mod:`.demonstrated_friction`): the low-passed vibration (0.14 m/s^2 of 0.9 at 100 Hz,
+    2.5 sigma at a window's maximum), an accelerometer bias of 0.3 m/s^2 that nothing removes, and the drag
+    model's error. 0.05 g of friction: the bound never exceeds the truth on such data."""
+    excitation_at_prior: bool = setting(
+        False, "judge the excitation at the larger of the estimate and the prior friction"
+    )
+    """Judge rule 5's excitation at ``max(estimate, prior)`` (:data:`PRIOR_MU`), not at the estimate
+    (:mod:`.ukf`): a low estimate's sigma points saturate on any excess slip and make the estimate
+    look observable where the tyres use a tenth of their grip, so a state that is excited only at
+    its own low value would confirm itself. Off by default (the filter as it was)."""
+    model_error_correlation: float = setting(
+        0.0, "correlation time of the force model's error [s]; 0: white", 0.0, 60.0
+    )
+    """Correlation time of the force model's error [s] (``force_model_error``); 0 takes it as white.
+
+    EUCB's mismatch with a real tyre is a function of the operating point, which changes over
+    seconds, not a new draw each step: as white noise at 100 Hz the filter takes a hundred
+    independent looks a second at one error. A first-order Gauss-Markov error of correlation
+    time ``tau`` sampled every ``dt`` carries the information of ``(1 - phi) / (1 + phi)`` independent
+    samples per sample, ``phi = exp(-dt / tau)`` (the effective number of independent samples,
+    Bayley and Hammersley 1946; Bar-Shalom, Li and Kirubarajan 2001, ch. 8 on autocorrelated measurement noise), so
+    the model-error part of R is inflated by ``(1 + phi) / (1 - phi)`` (about ``2 tau / dt``)."""
+    innovation_window: float = setting(
+        0.0, "window of the innovation covariance matching that scales R [s]; 0: fixed R", 0.0, 600.0
+    )
+    """Window of the covariance matching that raises R when the innovations are larger than the
+    filter predicts [s] (:mod:`.innovation_statistics`: Mehra 1972, Mohamed and Schwarz 1999);
+    0 keeps the configured R. Never below the configured R, at most 100 times it."""
 
     def __post_init__(self) -> None:
         positive = ("mu_random_walk", "ax_std", "ay_std", "yaw_acceleration_std", "initial_std", "v_low")
         for name in positive:
             self._require(name, lambda v: v > 0, "> 0")
         non_negative = ("vx_std", "vy_std", "yaw_rate_std", "wheel_speed_std", "force_model_error",
-                        "velocity_correlation", "relaxation_longitudinal", "relaxation_lateral")  # fmt: skip
+                        "velocity_correlation", "relaxation_longitudinal", "relaxation_lateral",
+                        "demonstrated_friction_memory", "demonstrated_friction_margin", "model_error_correlation",
+                        "innovation_window")  # fmt: skip
         for name in non_negative:
             self._require(name, lambda v: v >= 0, ">= 0")
         self._require("mu_correlation", lambda v: 0 <= v < 1, "in [0, 1)")
@@ -202,8 +246,9 @@ class EstimatorSettings:
         count = self.gate_accept_after
         if isinstance(count, bool) or not isinstance(count, int) or count < 1:
             raise EstimatorSettingsError(f"setting 'gate_accept_after' must be an integer >= 1, got {count!r}")
-        if not isinstance(self.per_axle, bool):
-            raise EstimatorSettingsError(f"setting 'per_axle' must be true or false, got {self.per_axle!r}")
+        for name in ("per_axle", "excitation_at_prior"):
+            if not isinstance(getattr(self, name), bool):
+                raise EstimatorSettingsError(f"setting {name!r} must be true or false, got {getattr(self, name)!r}")
 
     def _require(self, name: str, ok: Callable[[float], bool], expected: str) -> None:
         require_number(f"setting {name!r}", getattr(self, name), ok, expected, EstimatorSettingsError)

@@ -101,13 +101,15 @@ from numpy.typing import NDArray
 from scipy.stats import chi2
 
 from tire_eucb.estimation.covariance import cap_variances, cholesky_lower, repair_covariance, upper_sqrt
+from tire_eucb.estimation.demonstrated_friction import DemonstratedFriction
 from tire_eucb.estimation.excitation import excitation, sensitivity
 from tire_eucb.estimation.force_models import ForceModel
+from tire_eucb.estimation.innovation_statistics import InnovationStatistics
 from tire_eucb.estimation.measurement import VehicleMeasurement
 from tire_eucb.estimation.measurement_model import Channel, MeasurementModel, StepContext
 from tire_eucb.estimation.process_model import ProcessModel
 from tire_eucb.estimation.relaxation import RelaxedSlips
-from tire_eucb.estimation.report import EstimateReport
+from tire_eucb.estimation.report import EstimateReport, Regime
 from tire_eucb.estimation.settings import EstimatorSettings
 from tire_eucb.estimation.state import VELOCITY_ERRORS, road_change, state_layout
 from tire_eucb.models.brush_tire import BrushTire
@@ -130,6 +132,15 @@ errors' ``phi^2 P + (1 - phi^2) cap`` at the cap, not growth."""
 
 MEASURED_CHANNELS = (len(Channel) - 1, len(Channel))
 """Sizes of the measurement vector: (a_x, a_y) and (a_x, a_y, yaw acceleration)."""
+
+EXCITATION_STEP = 0.1
+"""Half-width of the central difference that judges the excitation at ``max(estimate, prior)``
+(``excitation_at_prior``, rule 5) [-]: a local slope (mu 0.6-0.8 about the prior 0.7), so that
+no evaluated point sits in the saturated range a tyre used at 0.1-0.3 of its grip reaches only at
+mu 0.1-0.3."""
+
+NOMINAL_STEP = 0.01
+"""Step assumed for the correlated model error's inflation before a step's dt is known [s] (100 Hz)."""
 
 
 class _Innovation(NamedTuple):
@@ -208,6 +219,10 @@ class FrictionEstimator:
         self._sigma_scale = SIGMA_ALPHA**2 * (n + SIGMA_KAPPA)  # lambda + n of filterpy's sigma_points
         self._gates = {dim: float(chi2.ppf(settings.gate_probability, dim)) for dim in MEASURED_CHANNELS}
         self._noise = {dim: settings.measurement_covariance(dim > min(MEASURED_CHANNELS)) for dim in MEASURED_CHANNELS}
+        memory, margin = settings.demonstrated_friction_memory, settings.demonstrated_friction_margin
+        self._demonstrated = DemonstratedFriction(vehicle, tire, layout, memory, margin) if memory else None
+        self._statistics = InnovationStatistics(settings.innovation_window) if settings.innovation_window else None
+        self._reference = layout.prior[: self._n_mu] if settings.excitation_at_prior else None  # rule 5's
         self.resets = 0
         self._initialise()
 
@@ -217,6 +232,12 @@ class FrictionEstimator:
         self._t: float | None = None
         self._gated_in_a_row = 0
         self._relaxed.reset()
+        self._floor = self._lower.copy()  # the bounds with the demonstrated friction's (rule 3a)
+        self._last_dt = NOMINAL_STEP
+        if self._demonstrated is not None:
+            self._demonstrated.reset()
+        if self._statistics is not None:
+            self._statistics.reset()
 
     @property
     def mu(self) -> FloatArray:
@@ -268,9 +289,13 @@ class FrictionEstimator:
         if context is None:
             context = self.model.prepare(measurement)
         context = context._replace(slips=self._relaxed.step(context.slips, dt))
+        if self._demonstrated is not None:
+            self._lift(self._demonstrated.step(dt, context))
+        if dt > 0.0:
+            self._last_dt = dt
         if math.hypot(measurement.vx, measurement.vy) < self.settings.standstill_speed:
             return self._report(t, reset=reset, standstill=True)
-        innovation = self._innovation(context)
+        innovation = self._innovation(context, dt)
         if innovation is None:
             return self._report(t, reset=reset, rejected_input="measurement model gave a non-finite prediction")
         observed = self._observed(innovation)
@@ -285,7 +310,7 @@ class FrictionEstimator:
                 return self._report(t, reset=reset, gated=True, innovation=innovation, observed=observed)
             change = True
             self._draw_sigma_points(self.layout.covariance.copy())
-            reopened = self._innovation(context)
+            reopened = self._innovation(context, 0.0)
             if reopened is not None:
                 innovation = reopened
             observed = self._observed(innovation)
@@ -325,17 +350,37 @@ class FrictionEstimator:
         x = self.x
         self.sigmas = np.concatenate((x[None], x + u, x - u))
 
-    def _innovation(self, context: StepContext) -> _Innovation | None:
+    def _lift(self, bound: FloatArray) -> None:
+        """Rule 3a: the friction states' floor is the demonstrated friction; a state below it is lifted."""
+        n_mu = self._n_mu
+        self._floor[:n_mu] = np.maximum(self._lower[:n_mu], bound)
+        if (self.x[:n_mu] < self._floor[:n_mu]).any():
+            self.x = np.maximum(self.x, self._floor)
+            self._draw_sigma_points(self.P)
+
+    def _innovation(self, context: StepContext, dt: float) -> _Innovation | None:
         sigmas, n_mu, points = self.sigmas, self._n_mu, self.points
-        predicted = self.model.predict(np.minimum(np.maximum(sigmas, self._lower), self._upper), context)
+        reference = self._reference
+        evaluated = sigmas if reference is None else np.concatenate((sigmas, self._reference_points(reference)))
+        evaluated = np.minimum(np.maximum(evaluated, self._floor), self._upper)
+        predicted = self.model.predict(evaluated, context)
         if not np.isfinite(predicted).all():
             return None
-        r = self._noise[len(context.z)]
+        predicted, at_reference = predicted[: len(sigmas)], predicted[len(sigmas) :]
+        configured = self._noise[len(context.z)]
         if context.noise is not None:
-            r = r + context.noise
+            configured = configured + context.noise
+        if self.settings.model_error_correlation > 0.0:
+            configured = configured + np.diag(self._correlated_model_error(context.z))
+        r = configured
+        if self._statistics is not None:
+            d = np.sqrt(self._statistics.scale(len(context.z)))
+            r = configured * (d[:, None] * d)
         zp, covariance = unscented_transform(predicted, points.Wm, points.Wc, r)
         pxz = (points.Wc[:, None] * (sigmas - self.x)).T @ (predicted - zp)
         y = context.z - zp
+        if self._statistics is not None:
+            self._statistics.add(dt, y, covariance, r, configured)
         covariance_inv = np.linalg.inv(covariance)
         d2 = float(y @ covariance_inv @ y)
         jacobian = sensitivity(pxz, self.P)
@@ -343,7 +388,36 @@ class FrictionEstimator:
             # for the observability of friction the nuisance states are noise: add their share
             jn = jacobian[:, n_mu:]
             r = r + jn @ self.P[n_mu:, n_mu:] @ jn.T
-        return _Innovation(y, covariance, covariance_inv, pxz, jacobian, excitation(jacobian, r), d2)
+        excited = excitation(jacobian, r)
+        if reference is not None:
+            excited[:n_mu] = excitation(self._reference_sensitivity(evaluated[len(sigmas) :], at_reference), r)
+        return _Innovation(y, covariance, covariance_inv, pxz, jacobian, excited, d2)
+
+    def _reference_points(self, reference: FloatArray) -> FloatArray:
+        """Rule 5's points: ``max(x, reference) +- EXCITATION_STEP`` along each friction state, shape (2 n_mu, n)."""
+        n_mu = self._n_mu
+        centre = self.x.copy()
+        centre[:n_mu] = np.maximum(centre[:n_mu], reference)
+        step = EXCITATION_STEP * np.eye(self.layout.size)[:n_mu]
+        return np.concatenate((centre + step, centre - step))
+
+    def _reference_sensitivity(self, points: FloatArray, predicted: FloatArray) -> FloatArray:
+        """Central differences of the model at :meth:`_reference_points` (as clipped), shape (channels, n_mu)."""
+        n_mu = self._n_mu
+        span = (points[:n_mu] - points[n_mu:]).diagonal()
+        slope: FloatArray = ((predicted[:n_mu] - predicted[n_mu:]) / span[:, None]).T
+        return slope
+
+    def _correlated_model_error(self, z: FloatArray) -> FloatArray:
+        """The force model's variance per channel times ``(1 + phi) / (1 - phi) - 1`` (``model_error_correlation``).
+
+        R already holds it once (:mod:`.measurement_model`); the rest is its inflation for an
+        error correlated over ``tau``: the effective number of independent samples.
+        """
+        phi = math.exp(-self._last_dt / self.settings.model_error_correlation)
+        inflation = (1.0 + phi) / (1.0 - phi) - 1.0
+        extra: FloatArray = inflation * np.square(self.settings.force_model_error * z)
+        return extra
 
     def _observed(self, innovation: _Innovation) -> NDArray[np.bool_]:
         """Rule 5 per state: friction states by their excitation, the nuisance states always.
@@ -357,7 +431,7 @@ class FrictionEstimator:
 
     def _update(self, innovation: _Innovation, observed: NDArray[np.bool_], friction: bool = True) -> None:
         pxz, p_prior, x_prior = innovation.pxz, self.P, self.x
-        lower, upper = self._lower, self._upper
+        lower, upper = self._floor, self._upper
         if observed.all():
             gain = pxz @ innovation.covariance_inv
         else:
@@ -414,6 +488,24 @@ class FrictionEstimator:
         n = self._n_mu
         mu = self.mu
         values = mu.tolist()
+        seen = np.zeros(n, dtype=bool) if observed is None else observed[:n]
+        bound = self._floor[:n] - self._lower[:n]  # the demonstrated friction above mu_min, 0 where it is not
+        lower_bound = np.where(bound > 0.0, self._floor[:n], 0.0)
+        step_regime = next(
+            (r for r, on in ((Regime.REJECTED, rejected_input is not None), (Regime.RESET, reset),
+                             (Regime.STANDSTILL, standstill), (Regime.GATED, gated)) if on),
+            None,
+        )  # fmt: skip
+        regimes = tuple(
+            step_regime
+            if step_regime is not None
+            else Regime.AT_LOWER_BOUND
+            if bound[i] > 0.0 and values[i] <= self._floor[i] * (1.0 + CAP_TOLERANCE)
+            else Regime.UPDATED
+            if updated and seen[i]
+            else Regime.FROZEN
+            for i in range(n)
+        )
         return EstimateReport(
             t=t,
             state_names=self.layout.friction_names,
@@ -424,7 +516,7 @@ class FrictionEstimator:
             mu_x=min(values[i] for i in self._mu_x_states),
             mu_y=min(values[i] for i in self._mu_y_states),
             excitation=np.zeros(n) if innovation is None else innovation.excitation[:n],
-            observed=np.zeros(n, dtype=bool) if observed is None else observed[:n],
+            observed=seen,
             updated=updated,
             frozen=frozen,
             gated=gated,
@@ -435,4 +527,6 @@ class FrictionEstimator:
             innovation=np.empty(0) if innovation is None else innovation.y,
             mahalanobis=math.nan if innovation is None else math.sqrt(innovation.d2),
             resets=self.resets,
+            lower_bound=lower_bound,
+            regimes=regimes,
         )

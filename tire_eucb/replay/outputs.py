@@ -23,9 +23,14 @@ complete and valid; when nothing could be processed the staging folder is remove
     ``alpha_<w>`` [rad].
 ``friction.csv``
     One row per filter step: ``time, mu_x, mu_y, std_mu_x, std_mu_y, excitation_x,
-    excitation_y, updated, frozen``. With per-axle states, ``mu_x`` is the lower
-    axle's (as published), ``std_mu_x`` the standard deviation of that state and
-    ``excitation_x`` the larger of the axles'; ``updated`` and ``frozen`` are 0 or 1.
+    excitation_y, updated, frozen, regime_x, regime_y, lower_bound_x, lower_bound_y``.
+    With per-axle states, ``mu_x`` is the lower axle's (as published), ``std_mu_x`` the
+    standard deviation of that state and ``excitation_x`` the larger of the axles';
+    ``updated`` and ``frozen`` are 0 or 1; ``regime_x`` is what the step did to the
+    published state (:class:`~tire_eucb.estimation.report.Regime`: ``updated``, ``frozen``
+    (held: not excited), ``at_lower_bound``, ``gated``, ``standstill``, ``reset``,
+    ``rejected``) and ``lower_bound_x`` its demonstrated-friction bound (0 when
+    ``estimator.demonstrated_friction_memory`` is 0).
 """
 
 from __future__ import annotations
@@ -58,13 +63,14 @@ FRICTION_CSV = "friction.csv"
 FORCES_HEADER = ["time", *(f"{q}_{w}" for w in WHEEL_NAMES for q in ("fx", "fy", "fz", "kappa", "alpha"))]
 FRICTION_HEADER = [
     "time", "mu_x", "mu_y", "std_mu_x", "std_mu_y", "excitation_x", "excitation_y", "updated", "frozen",
+    "regime_x", "regime_y", "lower_bound_x", "lower_bound_y",
 ]  # fmt: skip
 
 _CDR_LE = b"\x00\x01\x00\x00"
 """CDR encapsulation header: plain CDR, little endian."""
 
 _FORCES_ROW = "%s" + ",%r" * (len(FORCES_HEADER) - 1) + "\n"
-_FRICTION_ROW = "%s" + ",%r" * 6 + ",%d,%d\n"
+_FRICTION_ROW = "%s" + ",%r" * 6 + ",%d,%d,%s,%s,%r,%r\n"
 
 
 def seconds_text(stamp_ns: int) -> str:
@@ -87,15 +93,20 @@ def cdr_stamped(stamp_ns: int, frame_id: bytes, values: tuple[float, ...]) -> by
     return _CDR_LE + head + bytes(-len(head) % 8) + struct.pack(f"<{len(values)}d", *values)
 
 
+def published_states(report: EstimateReport) -> tuple[int, int]:
+    """Indices of the states whose values are the published ``mu_x`` and ``mu_y`` (the lower axle's)."""
+    mu = report.mu.tolist()
+    own_x = min(report.mu_x_states, key=lambda i: abs(mu[i] - report.mu_x))
+    own_y = min(report.mu_y_states, key=lambda i: abs(mu[i] - report.mu_y))
+    return own_x, own_y
+
+
 def split_estimate(report: EstimateReport) -> tuple[float, float, float, float]:
     """``(std_mu_x, std_mu_y, excitation_x, excitation_y)`` of a report (module docstring, ``friction.csv``)."""
-    out = []
-    mu, std, exc = report.mu.tolist(), report.std.tolist(), report.excitation.tolist()
-    for idx, published in ((report.mu_x_states, report.mu_x), (report.mu_y_states, report.mu_y)):
-        own = min(idx, key=lambda i: abs(mu[i] - published))
-        out.append((std[own], max(exc[i] for i in idx)))
-    (std_x, exc_x), (std_y, exc_y) = out
-    return std_x, std_y, exc_x, exc_y
+    std, exc = report.std.tolist(), report.excitation.tolist()
+    own_x, own_y = published_states(report)
+    exc_x, exc_y = (max(exc[i] for i in idx) for idx in (report.mu_x_states, report.mu_y_states))
+    return std[own_x], std[own_y], exc_x, exc_y
 
 
 class ReplayOutputs:
@@ -148,7 +159,10 @@ class ReplayOutputs:
         mu_x, mu_y = float(report.mu_x), float(report.mu_y)
         frame = body_frame.encode()
         self.writer.write(self.friction_conn, log_time, cdr_stamped(stamp_ns, frame, (mu_x, mu_y, 0.0)))
-        row = (seconds_text(stamp_ns), mu_x, mu_y, *split, int(report.updated), int(report.frozen))
+        own_x, own_y = published_states(report)
+        bound = report.lower_bound.tolist()
+        row = (seconds_text(stamp_ns), mu_x, mu_y, *split, int(report.updated), int(report.frozen),
+               report.regimes[own_x].value, report.regimes[own_y].value, bound[own_x], bound[own_y])  # fmt: skip
         self._files[FRICTION_CSV].write(_FRICTION_ROW % row)
 
     def write_diagnostics(self, records: list[DiagnosticRecord], stamp_ns: int, log_time: int) -> None:
