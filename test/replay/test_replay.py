@@ -15,8 +15,9 @@ from tire_eucb.bag.messages import VECTOR3_STAMPED, stamp_ns, vector3_stamped
 from tire_eucb.bag.reader import BagReader
 from tire_eucb.bag.writer import BagWriter
 from tire_eucb.cli import main
+from tire_eucb.estimation.report import Regime
 from tire_eucb.pipeline.config import pipeline_config
-from tire_eucb.pipeline.parameters import read_params_file
+from tire_eucb.pipeline.parameters import read_params_file, write_params_file
 from tire_eucb.pipeline.pipeline import Pipeline
 
 TYPESTORE = get_typestore(Stores.ROS2_JAZZY)
@@ -223,5 +224,24 @@ def test_friction_csv_columns(tmp_path: Path, params: Path) -> None:
     assert replay(bag, "--params", params, "--out", tmp_path / "out") == 0
     rows = read_csv(tmp_path / "out" / "friction.csv")
     assert list(rows[0]) == ["time", "mu_x", "mu_y", "std_mu_x", "std_mu_y", "excitation_x", "excitation_y",
-                             "updated", "frozen"]  # fmt: skip
-    assert np.isfinite([float(v) for v in rows[-1].values()]).all()
+                             "updated", "frozen", "regime_x", "regime_y", "lower_bound_x", "lower_bound_y"]  # fmt: skip
+    numbers = {k: v for k, v in rows[-1].items() if not k.startswith("regime")}
+    assert np.isfinite([float(v) for v in numbers.values()]).all()
+    regimes = {r.value for r in Regime}
+    assert all(row["regime_x"] in regimes and row["regime_y"] in regimes for row in rows)
+    assert all(float(row["lower_bound_x"]) == 0.0 for row in rows)  # the bound is off by default
+
+
+def test_friction_csv_says_when_the_estimate_sits_at_the_demonstrated_friction(tmp_path: Path) -> None:
+    golden = Path(__file__).parent / "data" / "golden"
+    params = tmp_path / "params.yaml"
+    values = read_params_file(golden / "params.yaml")
+    write_params_file(params, {**values, "estimator.demonstrated_friction_memory": 1.5})
+    assert replay(golden / "mu_step_8s_seed3", "--params", params, "--out", tmp_path / "out") == 0
+    rows = read_csv(tmp_path / "out" / "friction.csv")
+    bound_x = np.array([float(row["lower_bound_x"]) for row in rows])
+    mu_x = np.array([float(row["mu_x"]) for row in rows])
+    assert bound_x.max() > 0.3  # the brake pulses of the drive demonstrate friction
+    assert np.all(mu_x >= bound_x - 1e-12)
+    at_bound = [row["regime_x"] == "at_lower_bound" for row in rows]
+    assert all(abs(m - b) < 1e-9 for m, b, at in zip(mu_x, bound_x, at_bound, strict=True) if at)

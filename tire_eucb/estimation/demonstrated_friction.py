@@ -51,6 +51,7 @@ from __future__ import annotations
 
 import math
 from collections import deque
+from typing import NamedTuple
 
 import numpy as np
 from numpy.typing import NDArray
@@ -70,6 +71,15 @@ kept at 90 % or more, white noise at 100 Hz is cut to ``sqrt(dt / (2 tau))`` = 0
 MAX_ANISOTROPY = 1.5
 """Largest ratio of a road's mu_x and mu_y the bound assumes (module docstring): car tyres on
 asphalt, wet or dry, and on snow read ``mu_x / mu_y`` of 0.9-1.3 (Pacejka 2012, ch. 4)."""
+
+
+class Demonstrated(NamedTuple):
+    """One step's demonstrated friction per friction state [-], shape (n_friction,) each."""
+
+    bound: FloatArray
+    """The maximum of ``used`` over the memory: the state's lower bound."""
+    used: FloatArray
+    """This step's utilisation (low-passed, the allowance taken off), not held."""
 
 
 class DemonstratedFriction:
@@ -117,8 +127,8 @@ class DemonstratedFriction:
         self._window: list[deque[tuple[float, float]]] = [deque() for _ in range(self._members.shape[0])]
         self._t = 0.0
 
-    def step(self, dt: float, context: StepContext) -> FloatArray:
-        """The bound of each friction state after this step's measurement [-], shape (n_friction,).
+    def step(self, dt: float, context: StepContext) -> Demonstrated:
+        """The friction each state demonstrably has after this step's measurement.
 
         Parameters
         ----------
@@ -141,9 +151,9 @@ class DemonstratedFriction:
         capacity_y = self._members @ (context.load_factor_y * context.fz)
         ux = self._share_x * ax / capacity_x
         uy = fy / capacity_y
-        used = np.where(self._x_axis, np.hypot(ux, uy / MAX_ANISOTROPY), np.hypot(uy, ux / MAX_ANISOTROPY)).tolist()
+        used = np.where(self._x_axis, np.hypot(ux, uy / MAX_ANISOTROPY), np.hypot(uy, ux / MAX_ANISOTROPY))
         self._t += dt
-        return np.array([self._hold(i, value) for i, value in enumerate(used)])
+        return Demonstrated(np.array([self._hold(i, value) for i, value in enumerate(used.tolist())]), used)
 
     def _hold(self, i: int, value: float) -> float:
         """Maximum of state ``i``'s values over the last ``memory`` seconds (a monotone queue)."""

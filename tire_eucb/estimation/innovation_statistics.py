@@ -52,6 +52,7 @@ class InnovationStatistics:
     def reset(self) -> None:
         """Forget the innovations seen: scale 1 until new ones come."""
         self._means: dict[int, FloatArray] = {}  # per number of channels: (C_y, mean(S - R), mean(R)) rows
+        self._counts: dict[int, int] = {}
 
     def scale(self, n_channels: int) -> FloatArray:
         """Factor on each channel's variance, shape (n_channels,), in ``[1, MAX_SCALE]``."""
@@ -65,7 +66,11 @@ class InnovationStatistics:
     def add(
         self, dt: float, innovation: FloatArray, covariance: FloatArray, noise: FloatArray, configured: FloatArray
     ) -> None:
-        """Take one step's innovation into the means (the first starts them at a consistent filter's).
+        """Take one step's innovation into the means.
+
+        Until a window's worth of steps has come, the means are the plain means of the steps
+        so far (weight ``1 / k`` for the k-th), so that the first seconds are matched as well
+        as the later ones; then the exponential weight.
 
         Parameters
         ----------
@@ -82,7 +87,7 @@ class InnovationStatistics:
         """
         state_share = covariance.diagonal() - noise.diagonal()
         sample = np.array([innovation * innovation, state_share, configured.diagonal()])
-        means = self._means.get(len(innovation))
-        if means is None:
-            means = self._means[len(innovation)] = np.array([state_share + sample[2], state_share, sample[2]])
-        means += (1.0 - math.exp(-dt / self.window)) * (sample - means)
+        n = len(innovation)
+        count = self._counts[n] = self._counts.get(n, 0) + 1
+        means = self._means.setdefault(n, sample)
+        means += max(1.0 - math.exp(-dt / self.window), 1.0 / count) * (sample - means)

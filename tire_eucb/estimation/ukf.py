@@ -52,6 +52,25 @@ Rules, in the order a step applies them
    kinematic slips; the model sees the relaxed ones. The step's R is the settings'
    accelerometer noise plus what the inputs' noise and the force model's error add
    (``StepContext.noise``, :mod:`.measurement_model`).
+3a. **Demonstrated friction** (:mod:`.demonstrated_friction`, ``demonstrated_friction_memory`` > 0):
+   the measured accelerations over the estimated loads say how much friction the car uses
+   (per axle and for the car; the force split conservatively, a noise allowance
+   ``demonstrated_friction_margin`` taken off, held over the memory). That is a floor of each
+   friction state: a state below it is lifted to it, the sigma points the measurement
+   model sees are clipped to it and so is every update; the report's ``lower_bound`` holds
+   it and ``regimes`` says ``at_lower_bound`` while a state sits on it. A wrong tyre model
+   (stiffness, rolling radius) that pulls friction down cannot take it below what the
+   car demonstrably uses.
+3b. **Correlated model error** (``model_error_correlation`` > 0): the force model's part of R,
+   ``(force_model_error z)^2``, is an error correlated over seconds, not a new draw each
+   step; it is inflated by ``(1 + phi) / (1 - phi)``, ``phi = exp(-dt / tau)``, the step's share
+   of the effective number of independent samples, so that a hundred steps a second do not
+   count as a hundred looks at one error.
+3c. **R from the innovations** (:mod:`.innovation_statistics`, ``innovation_window`` > 0): R is
+   scaled per channel by covariance matching of the innovations of the steps that do not
+   excite friction (where the innovation is the sensors' noise and the model's error, not
+   friction's), never below the configured R, at most 100 times it: a vibrating IMU (0.9 m/s^2
+   against the configured 0.3) is taken at its size.
 4. **Standstill.** Speed below ``standstill_speed``: no update (slips floored,
    steady-state tyre model invalid).
 5. **Excitation** (:mod:`.excitation`): the measurement's sensitivity to a state
@@ -79,6 +98,21 @@ Rules, in the order a step applies them
    friction; the velocity errors, observable in the linear
    range, still learn from the step (friction rows of the gain zero) if it passes
    the gate.
+
+   *Judged where a low estimate cannot create it* (``excitation_at_prior``): the
+   statistical linearisation at a low estimate is steep, its low sigma points saturate
+   on any slip, so a state that fell low would read itself as observable and lock there
+   (issue 18's root cause 1). With the setting the friction states' excitation is the
+   central difference of the model at ``max(x, prior) +- EXCITATION_STEP`` along each
+   state (four extra points in the same vectorised model call as the sigma points), and
+   a state counts as excited only while the car demonstrably uses at least
+   ``OBSERVED_USE`` of that friction (:mod:`.demonstrated_friction`): the measured force,
+   which neither a low estimate nor a slip error of the model can create.
+
+   *Held, and the uncertainty regrows*: a state that is not excited keeps its value
+   exactly (no gain; rule 3a may lift it) while its variance grows by the random walk
+   back to the prior's (``initial_std``, the cap of rule 3): a long unexcited stretch
+   ends with the prior's uncertainty around the last reading.
 6. **Gate.** Squared Mahalanobis distance of the innovation above the
    chi-square quantile: ``gated``, no update. After ``gate_accept_after``
    gated steps in a row the persisting innovation is a real change (a wet
@@ -87,7 +121,12 @@ Rules, in the order a step applies them
    would lock itself out of any friction step.
 7. **Update** with the gain ``K = P_xz S^-1`` (rule 5 when a state is unexcited),
    ``P <- P - K P_xz^T - P_xz K^T + K S K^T`` (valid for any gain), then clip
-   and repair.
+   (to the bounds and rule 3a's floor) and repair.
+
+Each step's report names each friction state's regime (:class:`.report.Regime`: updated,
+frozen (held), at_lower_bound, gated, standstill, reset, rejected). Rules 3a-3c and the
+excitation at the prior are off by default, and off the filter is the one above; the
+measured effect of each is in ``doc/honest_friction.md``.
 """
 
 from __future__ import annotations
@@ -139,6 +178,14 @@ EXCITATION_STEP = 0.1
 no evaluated point sits in the saturated range a tyre used at 0.1-0.3 of its grip reaches only at
 mu 0.1-0.3."""
 
+OBSERVED_USE = 0.15
+"""Share of ``max(estimate, prior)`` the car must demonstrably use (:mod:`.demonstrated_friction`) for a
+friction state to count as excited (``excitation_at_prior``, rule 5) [-]: a brush tyre's force starts to
+depend on its friction at about a fifth to a third of it (:mod:`.excitation`); the demonstrated
+utilisation, the allowance for noise taken off, is the measured force, which no estimate and no
+error of the tyre model's slip (a wrong rolling radius: 1 % of slip reads as 0.3 of the grip) can
+create."""
+
 NOMINAL_STEP = 0.01
 """Step assumed for the correlated model error's inflation before a step's dt is known [s] (100 Hz)."""
 
@@ -160,6 +207,10 @@ class _Innovation(NamedTuple):
     """Per state (:mod:`.excitation`)."""
     d2: float
     """Squared Mahalanobis distance of ``y``."""
+    noise: FloatArray
+    """The R in S (scaled by the innovation statistics, rule 3c)."""
+    configured_noise: FloatArray
+    """The step's R before that scale."""
 
 
 class FrictionEstimator:
@@ -220,7 +271,9 @@ class FrictionEstimator:
         self._gates = {dim: float(chi2.ppf(settings.gate_probability, dim)) for dim in MEASURED_CHANNELS}
         self._noise = {dim: settings.measurement_covariance(dim > min(MEASURED_CHANNELS)) for dim in MEASURED_CHANNELS}
         memory, margin = settings.demonstrated_friction_memory, settings.demonstrated_friction_margin
-        self._demonstrated = DemonstratedFriction(vehicle, tire, layout, memory, margin) if memory else None
+        self._bounded = memory > 0.0  # rule 3a
+        demonstrated = self._bounded or settings.excitation_at_prior
+        self._demonstrated = DemonstratedFriction(vehicle, tire, layout, memory, margin) if demonstrated else None
         self._statistics = InnovationStatistics(settings.innovation_window) if settings.innovation_window else None
         self._reference = layout.prior[: self._n_mu] if settings.excitation_at_prior else None  # rule 5's
         self.resets = 0
@@ -233,6 +286,7 @@ class FrictionEstimator:
         self._gated_in_a_row = 0
         self._relaxed.reset()
         self._floor = self._lower.copy()  # the bounds with the demonstrated friction's (rule 3a)
+        self._used = np.zeros(self._n_mu)  # the demonstrated utilisation of this step (rule 5)
         self._last_dt = NOMINAL_STEP
         if self._demonstrated is not None:
             self._demonstrated.reset()
@@ -290,7 +344,10 @@ class FrictionEstimator:
             context = self.model.prepare(measurement)
         context = context._replace(slips=self._relaxed.step(context.slips, dt))
         if self._demonstrated is not None:
-            self._lift(self._demonstrated.step(dt, context))
+            demonstrated = self._demonstrated.step(dt, context)
+            self._used = demonstrated.used
+            if self._bounded:
+                self._lift(demonstrated.bound)
         if dt > 0.0:
             self._last_dt = dt
         if math.hypot(measurement.vx, measurement.vy) < self.settings.standstill_speed:
@@ -300,6 +357,9 @@ class FrictionEstimator:
             return self._report(t, reset=reset, rejected_input="measurement model gave a non-finite prediction")
         observed = self._observed(innovation)
         if not observed[: self._n_mu].any():
+            if self._statistics is not None:  # R is matched where friction does not act (rule 3c)
+                i = innovation
+                self._statistics.add(dt, i.y, i.covariance, i.noise, i.configured_noise)
             if self._nuisance and innovation.d2 <= self._gates[len(context.z)]:
                 self._update(innovation, observed, friction=False)
             return self._report(t, reset=reset, frozen=True, innovation=innovation, observed=observed)
@@ -376,11 +436,10 @@ class FrictionEstimator:
         if self._statistics is not None:
             d = np.sqrt(self._statistics.scale(len(context.z)))
             r = configured * (d[:, None] * d)
+        noise = r
         zp, covariance = unscented_transform(predicted, points.Wm, points.Wc, r)
         pxz = (points.Wc[:, None] * (sigmas - self.x)).T @ (predicted - zp)
         y = context.z - zp
-        if self._statistics is not None:
-            self._statistics.add(dt, y, covariance, r, configured)
         covariance_inv = np.linalg.inv(covariance)
         d2 = float(y @ covariance_inv @ y)
         jacobian = sensitivity(pxz, self.P)
@@ -390,8 +449,10 @@ class FrictionEstimator:
             r = r + jn @ self.P[n_mu:, n_mu:] @ jn.T
         excited = excitation(jacobian, r)
         if reference is not None:
-            excited[:n_mu] = excitation(self._reference_sensitivity(evaluated[len(sigmas) :], at_reference), r)
-        return _Innovation(y, covariance, covariance_inv, pxz, jacobian, excited, d2)
+            slope = self._reference_sensitivity(evaluated[len(sigmas) :], at_reference)
+            used = self._used >= OBSERVED_USE * np.maximum(self.x[:n_mu], reference)
+            excited[:n_mu] = excitation(slope, r) * used
+        return _Innovation(y, covariance, covariance_inv, pxz, jacobian, excited, d2, noise, configured)
 
     def _reference_points(self, reference: FloatArray) -> FloatArray:
         """Rule 5's points: ``max(x, reference) +- EXCITATION_STEP`` along each friction state, shape (2 n_mu, n)."""
