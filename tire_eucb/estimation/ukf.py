@@ -532,6 +532,12 @@ class FrictionEstimator:
         weight = np.minimum(1.0, relative_variance / self._prior_relative_variance[unobserved])
         return np.exp(weight * road_change(self.layout, before, after, observed)[unobserved])
 
+    def _regime(self, value: float, bound: float, i: int, updated: bool) -> Regime:
+        """Friction state ``i``'s regime in a step that tried an update (:class:`.report.Regime`)."""
+        if bound > 0.0 and value <= self._floor[i] * (1.0 + CAP_TOLERANCE):
+            return Regime.AT_LOWER_BOUND
+        return Regime.UPDATED if updated else Regime.FROZEN
+
     def _report(
         self,
         t: float,
@@ -552,21 +558,13 @@ class FrictionEstimator:
         seen = np.zeros(n, dtype=bool) if observed is None else observed[:n]
         bound = self._floor[:n] - self._lower[:n]  # the demonstrated friction above mu_min, 0 where it is not
         lower_bound = np.where(bound > 0.0, self._floor[:n], 0.0)
-        step_regime = next(
-            (r for r, on in ((Regime.REJECTED, rejected_input is not None), (Regime.RESET, reset),
-                             (Regime.STANDSTILL, standstill), (Regime.GATED, gated)) if on),
-            None,
-        )  # fmt: skip
-        regimes = tuple(
-            step_regime
-            if step_regime is not None
-            else Regime.AT_LOWER_BOUND
-            if bound[i] > 0.0 and values[i] <= self._floor[i] * (1.0 + CAP_TOLERANCE)
-            else Regime.UPDATED
-            if updated and seen[i]
-            else Regime.FROZEN
-            for i in range(n)
-        )
+        whole_step = {Regime.REJECTED: rejected_input is not None, Regime.RESET: reset,
+                      Regime.STANDSTILL: standstill, Regime.GATED: gated}  # fmt: skip
+        step = next((regime for regime, applies in whole_step.items() if applies), None)
+        if step is not None:
+            regimes = (step,) * n
+        else:
+            regimes = tuple(self._regime(values[i], float(bound[i]), i, updated and bool(seen[i])) for i in range(n))
         return EstimateReport(
             t=t,
             state_names=self.layout.friction_names,
