@@ -211,3 +211,13 @@ def test_per_axle_each_axle_carries_its_static_share_of_the_lateral_force():
     lowered_share = [fresh.step(k * DT, yawing) for k in range(50)][-1].lower_bound[names.index("mu_y_front")]
     expected = 0.5 - CAR.yaw_inertia * 2.0 / CAR.wheelbase / (CAR.mass * GRAVITY * CAR.l_r / CAR.wheelbase)
     assert lowered_share == pytest.approx(expected, abs=1e-9)
+
+
+def test_per_axle_mu_x_is_excited_in_straight_braking():
+    # the bound credits no axle with longitudinal force, but the use rule reads the car's
+    est = FrictionEstimator(CAR, TIRE, replace(SETTINGS, per_axle=True, excitation_at_prior=True))
+    m = measure(20.0, 0.0, 0.0, (0.0, 0.0), np.full(4, -0.05), 0.8, 0.55)
+    assert m.ax < -0.4 * GRAVITY
+    report = [est.step(k * DT, m) for k in range(5)][-1]
+    observed = dict(zip(report.state_names, report.observed.tolist(), strict=True))
+    assert observed["mu_x_front"] and observed["mu_x_rear"]

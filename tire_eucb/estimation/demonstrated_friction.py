@@ -79,7 +79,9 @@ class Demonstrated(NamedTuple):
     bound: FloatArray
     """The maximum of ``used`` over the memory: the state's lower bound."""
     used: FloatArray
-    """This step's utilisation (low-passed, the allowance taken off), not held."""
+    """This step's utilisation of the whole car in the state's direction (low-passed, the allowance
+    taken off, not held): whether the car uses friction at all (:mod:`.ukf`, rule 5). The car's, not
+    the axle's, so that a per-axle mu_x counts as used in braking, whose split the bound leaves out."""
 
 
 class DemonstratedFriction:
@@ -149,11 +151,19 @@ class DemonstratedFriction:
             fy = np.maximum(fy - self._transient * self.inertia * abs(float(z[Channel.YAW_ACCELERATION])), 0.0)
         capacity_x = self._members @ (context.load_factor_x * context.fz) * self._asymmetry
         capacity_y = self._members @ (context.load_factor_y * context.fz)
-        ux = self._share_x * ax / capacity_x
-        uy = fy / capacity_y
-        used = np.where(self._x_axis, np.hypot(ux, uy / MAX_ANISOTROPY), np.hypot(uy, ux / MAX_ANISOTROPY))
+        bound = self._combined(self._share_x * ax / capacity_x, fy / capacity_y)
+        car_x = ax / float(context.load_factor_x @ context.fz) / self._asymmetry
+        car_y = ay / float(context.load_factor_y @ context.fz)
         self._t += dt
-        return Demonstrated(np.array([self._hold(i, value) for i, value in enumerate(used.tolist())]), used)
+        held = np.array([self._hold(i, value) for i, value in enumerate(bound.tolist())])
+        return Demonstrated(held, self._combined(np.full(len(bound), car_x), np.full(len(bound), car_y)))
+
+    def _combined(self, ux: FloatArray, uy: FloatArray) -> FloatArray:
+        """Each state's demonstrated friction from the utilisations of its axis and the other (module docstring)."""
+        combined: FloatArray = np.where(
+            self._x_axis, np.hypot(ux, uy / MAX_ANISOTROPY), np.hypot(uy, ux / MAX_ANISOTROPY)
+        )
+        return combined
 
     def _hold(self, i: int, value: float) -> float:
         """Maximum of state ``i``'s values over the last ``memory`` seconds (a monotone queue)."""
