@@ -52,6 +52,25 @@ Rules, in the order a step applies them
    kinematic slips; the model sees the relaxed ones. The step's R is the settings'
    accelerometer noise plus what the inputs' noise and the force model's error add
    (``StepContext.noise``, :mod:`.measurement_model`).
+3a. **Demonstrated friction** (:mod:`.demonstrated_friction`, ``demonstrated_friction_memory`` > 0):
+   the measured accelerations over the estimated loads say how much friction the car uses
+   (per axle and for the car; the force split conservatively, a noise allowance
+   ``demonstrated_friction_margin`` taken off, held over the memory). That is a floor of each
+   friction state: a state below it is lifted to it, the sigma points the measurement
+   model sees are clipped to it and so is every update; the report's ``lower_bound`` holds
+   it and ``regimes`` says ``at_lower_bound`` while a state sits on it. A wrong tyre model
+   (stiffness, rolling radius) that pulls friction down cannot take it below what the
+   car demonstrably uses.
+3b. **Correlated model error** (``model_error_correlation`` > 0): the force model's part of R,
+   ``(force_model_error z)^2``, is an error correlated over seconds, not a new draw each
+   step; it is inflated by ``(1 + phi) / (1 - phi)``, ``phi = exp(-dt / tau)``, the step's share
+   of the effective number of independent samples, so that a hundred steps a second do not
+   count as a hundred looks at one error.
+3c. **R from the innovations** (:mod:`.innovation_statistics`, ``innovation_window`` > 0): R is
+   scaled per channel by covariance matching of the innovations of the steps that do not
+   excite friction (where the innovation is the sensors' noise and the model's error, not
+   friction's), never below the configured R, at most 100 times it: a vibrating IMU (0.9 m/s^2
+   against the configured 0.3) is taken at its size.
 4. **Standstill.** Speed below ``standstill_speed``: no update (slips floored,
    steady-state tyre model invalid).
 5. **Excitation** (:mod:`.excitation`): the measurement's sensitivity to a state
@@ -79,6 +98,21 @@ Rules, in the order a step applies them
    friction; the velocity errors, observable in the linear
    range, still learn from the step (friction rows of the gain zero) if it passes
    the gate.
+
+   *Judged where a low estimate cannot create it* (``excitation_at_prior``): the
+   statistical linearisation at a low estimate is steep, its low sigma points saturate
+   on any slip, so a state that fell low would read itself as observable and lock there
+   (issue 18's root cause 1). With the setting the friction states' excitation is the
+   central difference of the model at ``max(x, prior) +- EXCITATION_STEP`` along each
+   state (four extra points in the same vectorised model call as the sigma points), and
+   a state counts as excited only while the car demonstrably uses at least
+   ``OBSERVED_USE`` of that friction (:mod:`.demonstrated_friction`): the measured force,
+   which neither a low estimate nor a slip error of the model can create.
+
+   *Held, and the uncertainty regrows*: a state that is not excited keeps its value
+   exactly (no gain; rule 3a may lift it) while its variance grows by the random walk
+   back to the prior's (``initial_std``, the cap of rule 3): a long unexcited stretch
+   ends with the prior's uncertainty around the last reading.
 6. **Gate.** Squared Mahalanobis distance of the innovation above the
    chi-square quantile: ``gated``, no update. After ``gate_accept_after``
    gated steps in a row the persisting innovation is a real change (a wet
@@ -87,7 +121,12 @@ Rules, in the order a step applies them
    would lock itself out of any friction step.
 7. **Update** with the gain ``K = P_xz S^-1`` (rule 5 when a state is unexcited),
    ``P <- P - K P_xz^T - P_xz K^T + K S K^T`` (valid for any gain), then clip
-   and repair.
+   (to the bounds and rule 3a's floor) and repair.
+
+Each step's report names each friction state's regime (:class:`.report.Regime`: updated,
+frozen (held), at_lower_bound, gated, standstill, reset, rejected). Rules 3a-3c and the
+excitation at the prior are off by default, and off the filter is the one above; the
+measured effect of each is in ``doc/honest_friction.md``.
 """
 
 from __future__ import annotations
@@ -101,13 +140,15 @@ from numpy.typing import NDArray
 from scipy.stats import chi2
 
 from tire_eucb.estimation.covariance import cap_variances, cholesky_lower, repair_covariance, upper_sqrt
+from tire_eucb.estimation.demonstrated_friction import DemonstratedFriction
 from tire_eucb.estimation.excitation import excitation, sensitivity
 from tire_eucb.estimation.force_models import ForceModel
+from tire_eucb.estimation.innovation_statistics import InnovationStatistics
 from tire_eucb.estimation.measurement import VehicleMeasurement
 from tire_eucb.estimation.measurement_model import Channel, MeasurementModel, StepContext
 from tire_eucb.estimation.process_model import ProcessModel
 from tire_eucb.estimation.relaxation import RelaxedSlips
-from tire_eucb.estimation.report import EstimateReport
+from tire_eucb.estimation.report import EstimateReport, Regime
 from tire_eucb.estimation.settings import EstimatorSettings
 from tire_eucb.estimation.state import VELOCITY_ERRORS, road_change, state_layout
 from tire_eucb.models.brush_tire import BrushTire
@@ -131,6 +172,23 @@ errors' ``phi^2 P + (1 - phi^2) cap`` at the cap, not growth."""
 MEASURED_CHANNELS = (len(Channel) - 1, len(Channel))
 """Sizes of the measurement vector: (a_x, a_y) and (a_x, a_y, yaw acceleration)."""
 
+EXCITATION_STEP = 0.1
+"""Half-width of the central difference that judges the excitation at ``max(estimate, prior)``
+(``excitation_at_prior``, rule 5) [-]: a local slope (mu 0.6-0.8 about the prior 0.7), so that
+no evaluated point sits in the saturated range a tyre used at 0.1-0.3 of its grip reaches only at
+mu 0.1-0.3."""
+
+OBSERVED_USE = 0.15
+"""Share of ``max(estimate, prior)`` the car must demonstrably use (:mod:`.demonstrated_friction`) for a
+friction state to count as excited (``excitation_at_prior``, rule 5) [-]: a brush tyre's force starts to
+depend on its friction at about a fifth to a third of it (:mod:`.excitation`); the demonstrated
+utilisation, the allowance for noise taken off, is the measured force, which no estimate and no
+error of the tyre model's slip (a wrong rolling radius: 1 % of slip reads as 0.3 of the grip) can
+create."""
+
+NOMINAL_STEP = 0.01
+"""Step assumed for the correlated model error's inflation before a step's dt is known [s] (100 Hz)."""
+
 
 class _Innovation(NamedTuple):
     """The unscented transform of one measurement."""
@@ -149,6 +207,10 @@ class _Innovation(NamedTuple):
     """Per state (:mod:`.excitation`)."""
     d2: float
     """Squared Mahalanobis distance of ``y``."""
+    noise: FloatArray
+    """The R in S (scaled by the innovation statistics, rule 3c)."""
+    configured_noise: FloatArray
+    """The step's R before that scale."""
 
 
 class FrictionEstimator:
@@ -208,6 +270,12 @@ class FrictionEstimator:
         self._sigma_scale = SIGMA_ALPHA**2 * (n + SIGMA_KAPPA)  # lambda + n of filterpy's sigma_points
         self._gates = {dim: float(chi2.ppf(settings.gate_probability, dim)) for dim in MEASURED_CHANNELS}
         self._noise = {dim: settings.measurement_covariance(dim > min(MEASURED_CHANNELS)) for dim in MEASURED_CHANNELS}
+        memory, margin = settings.demonstrated_friction_memory, settings.demonstrated_friction_margin
+        self._bounded = memory > 0.0  # rule 3a
+        demonstrated = self._bounded or settings.excitation_at_prior
+        self._demonstrated = DemonstratedFriction(vehicle, tire, layout, memory, margin) if demonstrated else None
+        self._statistics = InnovationStatistics(settings.innovation_window) if settings.innovation_window else None
+        self._reference = layout.prior[: self._n_mu] if settings.excitation_at_prior else None  # rule 5's
         self.resets = 0
         self._initialise()
 
@@ -217,6 +285,13 @@ class FrictionEstimator:
         self._t: float | None = None
         self._gated_in_a_row = 0
         self._relaxed.reset()
+        self._floor = self._lower.copy()  # the bounds with the demonstrated friction's (rule 3a)
+        self._used = np.zeros(self._n_mu)  # the demonstrated utilisation of this step (rule 5)
+        self._last_dt = NOMINAL_STEP
+        if self._demonstrated is not None:
+            self._demonstrated.reset()
+        if self._statistics is not None:
+            self._statistics.reset()
 
     @property
     def mu(self) -> FloatArray:
@@ -268,13 +343,23 @@ class FrictionEstimator:
         if context is None:
             context = self.model.prepare(measurement)
         context = context._replace(slips=self._relaxed.step(context.slips, dt))
+        if self._demonstrated is not None:
+            demonstrated = self._demonstrated.step(dt, context)
+            self._used = demonstrated.used
+            if self._bounded:
+                self._lift(demonstrated.bound)
+        if dt > 0.0:
+            self._last_dt = dt
         if math.hypot(measurement.vx, measurement.vy) < self.settings.standstill_speed:
             return self._report(t, reset=reset, standstill=True)
-        innovation = self._innovation(context)
+        innovation = self._innovation(context, dt)
         if innovation is None:
             return self._report(t, reset=reset, rejected_input="measurement model gave a non-finite prediction")
         observed = self._observed(innovation)
         if not observed[: self._n_mu].any():
+            if self._statistics is not None:  # R is matched where friction does not act (rule 3c)
+                i = innovation
+                self._statistics.add(dt, i.y, i.covariance, i.noise, i.configured_noise)
             if self._nuisance and innovation.d2 <= self._gates[len(context.z)]:
                 self._update(innovation, observed, friction=False)
             return self._report(t, reset=reset, frozen=True, innovation=innovation, observed=observed)
@@ -285,7 +370,7 @@ class FrictionEstimator:
                 return self._report(t, reset=reset, gated=True, innovation=innovation, observed=observed)
             change = True
             self._draw_sigma_points(self.layout.covariance.copy())
-            reopened = self._innovation(context)
+            reopened = self._innovation(context, 0.0)
             if reopened is not None:
                 innovation = reopened
             observed = self._observed(innovation)
@@ -325,14 +410,33 @@ class FrictionEstimator:
         x = self.x
         self.sigmas = np.concatenate((x[None], x + u, x - u))
 
-    def _innovation(self, context: StepContext) -> _Innovation | None:
+    def _lift(self, bound: FloatArray) -> None:
+        """Rule 3a: the friction states' floor is the demonstrated friction; a state below it is lifted."""
+        n_mu = self._n_mu
+        self._floor[:n_mu] = np.maximum(self._lower[:n_mu], bound)
+        if (self.x[:n_mu] < self._floor[:n_mu]).any():
+            self.x = np.maximum(self.x, self._floor)
+            self._draw_sigma_points(self.P)
+
+    def _innovation(self, context: StepContext, dt: float) -> _Innovation | None:
         sigmas, n_mu, points = self.sigmas, self._n_mu, self.points
-        predicted = self.model.predict(np.minimum(np.maximum(sigmas, self._lower), self._upper), context)
+        reference = self._reference
+        evaluated = sigmas if reference is None else np.concatenate((sigmas, self._reference_points(reference)))
+        evaluated = np.minimum(np.maximum(evaluated, self._floor), self._upper)
+        predicted = self.model.predict(evaluated, context)
         if not np.isfinite(predicted).all():
             return None
-        r = self._noise[len(context.z)]
+        predicted, at_reference = predicted[: len(sigmas)], predicted[len(sigmas) :]
+        configured = self._noise[len(context.z)]
         if context.noise is not None:
-            r = r + context.noise
+            configured = configured + context.noise
+        if self.settings.model_error_correlation > 0.0:
+            configured = configured + np.diag(self._correlated_model_error(context.z))
+        r = configured
+        if self._statistics is not None:
+            d = np.sqrt(self._statistics.scale(len(context.z)))
+            r = configured * (d[:, None] * d)
+        noise = r
         zp, covariance = unscented_transform(predicted, points.Wm, points.Wc, r)
         pxz = (points.Wc[:, None] * (sigmas - self.x)).T @ (predicted - zp)
         y = context.z - zp
@@ -343,7 +447,38 @@ class FrictionEstimator:
             # for the observability of friction the nuisance states are noise: add their share
             jn = jacobian[:, n_mu:]
             r = r + jn @ self.P[n_mu:, n_mu:] @ jn.T
-        return _Innovation(y, covariance, covariance_inv, pxz, jacobian, excitation(jacobian, r), d2)
+        excited = excitation(jacobian, r)
+        if reference is not None:
+            slope = self._reference_sensitivity(evaluated[len(sigmas) :], at_reference)
+            used = self._used >= OBSERVED_USE * np.maximum(self.x[:n_mu], reference)
+            excited[:n_mu] = excitation(slope, r) * used
+        return _Innovation(y, covariance, covariance_inv, pxz, jacobian, excited, d2, noise, configured)
+
+    def _reference_points(self, reference: FloatArray) -> FloatArray:
+        """Rule 5's points: ``max(x, reference) +- EXCITATION_STEP`` along each friction state, shape (2 n_mu, n)."""
+        n_mu = self._n_mu
+        centre = self.x.copy()
+        centre[:n_mu] = np.maximum(centre[:n_mu], reference)
+        step = EXCITATION_STEP * np.eye(self.layout.size)[:n_mu]
+        return np.concatenate((centre + step, centre - step))
+
+    def _reference_sensitivity(self, points: FloatArray, predicted: FloatArray) -> FloatArray:
+        """Central differences of the model at :meth:`_reference_points` (as clipped), shape (channels, n_mu)."""
+        n_mu = self._n_mu
+        span = (points[:n_mu] - points[n_mu:]).diagonal()
+        slope: FloatArray = ((predicted[:n_mu] - predicted[n_mu:]) / span[:, None]).T
+        return slope
+
+    def _correlated_model_error(self, z: FloatArray) -> FloatArray:
+        """The force model's variance per channel times ``(1 + phi) / (1 - phi) - 1`` (``model_error_correlation``).
+
+        R already holds it once (:mod:`.measurement_model`); the rest is its inflation for an
+        error correlated over ``tau``: the effective number of independent samples.
+        """
+        phi = math.exp(-self._last_dt / self.settings.model_error_correlation)
+        inflation = (1.0 + phi) / (1.0 - phi) - 1.0
+        extra: FloatArray = inflation * np.square(self.settings.force_model_error * z)
+        return extra
 
     def _observed(self, innovation: _Innovation) -> NDArray[np.bool_]:
         """Rule 5 per state: friction states by their excitation, the nuisance states always.
@@ -357,7 +492,7 @@ class FrictionEstimator:
 
     def _update(self, innovation: _Innovation, observed: NDArray[np.bool_], friction: bool = True) -> None:
         pxz, p_prior, x_prior = innovation.pxz, self.P, self.x
-        lower, upper = self._lower, self._upper
+        lower, upper = self._floor, self._upper
         if observed.all():
             gain = pxz @ innovation.covariance_inv
         else:
@@ -397,6 +532,12 @@ class FrictionEstimator:
         weight = np.minimum(1.0, relative_variance / self._prior_relative_variance[unobserved])
         return np.exp(weight * road_change(self.layout, before, after, observed)[unobserved])
 
+    def _regime(self, value: float, bound: float, i: int, updated: bool) -> Regime:
+        """Friction state ``i``'s regime in a step that tried an update (:class:`.report.Regime`)."""
+        if bound > 0.0 and value <= self._floor[i] * (1.0 + CAP_TOLERANCE):
+            return Regime.AT_LOWER_BOUND
+        return Regime.UPDATED if updated else Regime.FROZEN
+
     def _report(
         self,
         t: float,
@@ -414,6 +555,16 @@ class FrictionEstimator:
         n = self._n_mu
         mu = self.mu
         values = mu.tolist()
+        seen = np.zeros(n, dtype=bool) if observed is None else observed[:n]
+        bound = self._floor[:n] - self._lower[:n]  # the demonstrated friction above mu_min, 0 where it is not
+        lower_bound = np.where(bound > 0.0, self._floor[:n], 0.0)
+        whole_step = {Regime.REJECTED: rejected_input is not None, Regime.RESET: reset,
+                      Regime.STANDSTILL: standstill, Regime.GATED: gated}  # fmt: skip
+        step = next((regime for regime, applies in whole_step.items() if applies), None)
+        if step is not None:
+            regimes = (step,) * n
+        else:
+            regimes = tuple(self._regime(values[i], float(bound[i]), i, updated and bool(seen[i])) for i in range(n))
         return EstimateReport(
             t=t,
             state_names=self.layout.friction_names,
@@ -424,7 +575,7 @@ class FrictionEstimator:
             mu_x=min(values[i] for i in self._mu_x_states),
             mu_y=min(values[i] for i in self._mu_y_states),
             excitation=np.zeros(n) if innovation is None else innovation.excitation[:n],
-            observed=np.zeros(n, dtype=bool) if observed is None else observed[:n],
+            observed=seen,
             updated=updated,
             frozen=frozen,
             gated=gated,
@@ -435,4 +586,6 @@ class FrictionEstimator:
             innovation=np.empty(0) if innovation is None else innovation.y,
             mahalanobis=math.nan if innovation is None else math.sqrt(innovation.d2),
             resets=self.resets,
+            lower_bound=lower_bound,
+            regimes=regimes,
         )
