@@ -38,8 +38,10 @@ from numpy.typing import NDArray
 
 from tire_eucb.models.brush_tire import write_brush_tire
 from tire_eucb.pipeline.config import pipeline_config, vehicle_parameters
+from tire_eucb.pipeline.imu_frame import StaticTransform
 from tire_eucb.pipeline.pipeline import Pipeline
 from tire_eucb.simulation.estimator_files import estimator_vehicle
+from tire_eucb.simulation.imu_model import BASE_FRAME, IMU_FRAME
 from tire_eucb.simulation.run import SimulationResult
 from tire_eucb.simulation.truth_force_model import truth_force_model
 from tire_eucb.simulation.truth_tire import TruthTire
@@ -77,7 +79,10 @@ class EstimateSeries:
 
 
 def run_pipeline(
-    result: SimulationResult, force_model: str = "eucb", overrides: dict[str, object] | None = None
+    result: SimulationResult,
+    force_model: str = "eucb",
+    overrides: dict[str, object] | None = None,
+    tf_static: bool = True,
 ) -> EstimateSeries:
     """Feed a run's messages to the pipeline and collect its estimates (module docstring).
 
@@ -90,6 +95,9 @@ def run_pipeline(
         :data:`TRUTH_TYRE`, the simulator's own tyre (:mod:`.truth_force_model`, a diagnostic).
     overrides : dict, optional
         Further node parameters (``estimator.*``).
+    tf_static : bool
+        With the real-car sensors, give the pipeline the IMU's mount as the bag's /tf_static does
+        (False: the mount unknown, as ``simulate --no-tf-static``).
 
     Returns
     -------
@@ -105,6 +113,9 @@ def run_pipeline(
             **vehicle_parameters(estimator_vehicle(result.vehicle, result.tire)),
         }
         pipeline = Pipeline(pipeline_config({**values, **(overrides or {})}))
+    if result.errors is not None and tf_static:
+        x, y, z, w = (float(v) for v in result.errors.mount.as_quat())
+        pipeline.add_static_transform(StaticTransform(BASE_FRAME, IMU_FRAME, (x, y, z, w)))
     if force_model == TRUTH_TYRE:
         stiffness = 1.0 if result.errors is None else result.errors.stiffness_scale
         pipeline.estimator.model.force_model = truth_force_model(TruthTire(result.tire, stiffness), result.reference)
