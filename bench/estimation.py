@@ -58,9 +58,9 @@ from tire_eucb.simulation.goals import (
     SegmentScore,
     goal_score,
 )
+from tire_eucb.simulation.real_car_sensors import REALISTIC_SENSORS, RealCarSensors
 from tire_eucb.simulation.run import SimulationResult, simulate
 from tire_eucb.simulation.scenarios import SCENARIOS
-from tire_eucb.simulation.real_car_sensors import REALISTIC_SENSORS, RealCarSensors
 from tire_eucb.simulation.sensors import SensorSettings
 from tire_eucb.simulation.truth_force_model import truth_force_model
 from tire_eucb.simulation.truth_tire import TruthTire
