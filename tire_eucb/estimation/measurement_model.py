@@ -61,6 +61,20 @@ second passes a 20 ms lag unchanged). On top, the force model's own error: EUCB
 identified from a Magic Formula tyre is off by a few per cent of the force, an error
 that grows with the force, so ``(force_model_error * z)^2`` per channel, z the measured
 value (friction-independent, so it can be computed here).
+
+Calibration states (:data:`.state.CALIBRATION_STATES`, doc/calibration_states.md), each
+acting at every sigma point when the layout has it:
+
+- rolling-radius scale ``s`` of an axle: a wheel of true radius ``s R`` where the model
+  takes ``R`` has ``kappa' = s (kappa + d) - d`` (``d`` the rolling direction, 1 forward),
+  from ``kappa = (Omega R - V_cx) / |V_cx|`` (eq 2): to first order a slip offset ``s - 1``;
+- slip-stiffness scales ``c_x``, ``c_y`` of an axle: ``k_x -> c_x k_x``, ``k_y -> c_y k_y``;
+- accelerometer biases ``b_x``, ``b_y``: added to the predicted (a_x, a_y), what the
+  accelerometer measures beyond the forces;
+- steering offset ``d_0``, added to the front road-wheel angles: the front wheel frame
+  turns by ``d_0``, so ``tan(alpha) -= d d_0`` (``V_cy' = V_cy - V_cx d_0``) and, first
+  order in ``d_0``, ``dC_x/dd = C_y``, ``dC_y/dd = -C_x`` (the matrices above), so the
+  front wheels add ``d_0 (F_x C_y - F_y C_x)`` to the channels.
 """
 
 from __future__ import annotations
@@ -73,14 +87,14 @@ from numpy.typing import ArrayLike, NDArray
 
 from tire_eucb.estimation.force_models import ForceModel, MomentModel
 from tire_eucb.estimation.measurement import VehicleMeasurement
-from tire_eucb.estimation.state import StateLayout
+from tire_eucb.estimation.state import AXLE_OF_WHEEL, StateLayout
 from tire_eucb.kinematics import V_LOW_DEFAULT, theoretical_from_tangent
 from tire_eucb.models.brush_tire import BrushCoefficients, BrushTire
 from tire_eucb.models.eucb import eucb_model
 from tire_eucb.vehicle.forces import aerodynamic_drag
 from tire_eucb.vehicle.loads import wheel_loads
 from tire_eucb.vehicle.parameters import VehicleParameters
-from tire_eucb.vehicle.wheels import WheelKinematics, steer_angles, wheel_kinematics
+from tire_eucb.vehicle.wheels import FRONT_WHEELS, N_WHEELS, WheelKinematics, steer_angles, wheel_kinematics
 
 FloatArray = NDArray[np.float64]
 
@@ -173,7 +187,10 @@ class MeasurementModel:
         self.force_model_error = float(force_model_error)
         positions = vehicle.wheel_positions()
         self._px, self._py = positions[:, 0].copy(), positions[:, 1].copy()
-        self._radii = np.asarray(vehicle.wheel_radii(), dtype=np.float64)
+        self.radii = np.asarray(vehicle.wheel_radii(), dtype=np.float64)
+        """Rolling radius of each wheel [m]."""
+        self._front = np.zeros(N_WHEELS)
+        self._front[list(FRONT_WHEELS)] = 1.0
 
     def prepare(self, measurement: VehicleMeasurement, *, for_filter: bool = True) -> StepContext:
         """The friction-independent part of a step (module docstring).
@@ -285,7 +302,7 @@ class MeasurementModel:
         fx = -(kx * inv_speed) * dvcx
         fy = -(ky * inv_speed) * dvcy
         body = fx @ to_channels[0] + fy @ to_channels[1]  # (input, channel)
-        spin = kx * self._radii * self.input_stds[3] * inv_speed  # one wheel's F_x error per spin-speed std
+        spin = kx * self.radii * self.input_stds[3] * inv_speed  # one wheel's F_x error per spin-speed std
         wheels = spin[:, None] * to_channels[0]  # (wheel, channel)
         covariance = body.T @ body + wheels.T @ wheels
         covariance.flat[:: len(z) + 1] += np.square(self.force_model_error * z)  # its diagonal
@@ -307,10 +324,59 @@ class MeasurementModel:
         fx, fy : ndarray
             Shape (..., 4) [N], the lateral offset of the tyre file included.
         """
+        x = np.asarray(states, dtype=np.float64)
+        slips, kx, ky = self.calibrated(x, context)
+        return self._forces(x, context._replace(slips=slips), kx, ky)
+
+    def _forces(
+        self, x: FloatArray, context: StepContext, kx: FloatArray, ky: FloatArray
+    ) -> tuple[FloatArray, FloatArray]:
         c = context
-        mu_x, mu_y = self.wheel_friction(states, context)
-        fx, fy = self.force_model(c.slips, c.fz, BrushCoefficients.constant(c.kx, c.ky, mu_x, mu_y))
+        mu_x, mu_y = self.wheel_friction(x, context)
+        fx, fy = self.force_model(c.slips, c.fz, BrushCoefficients.constant(kx, ky, mu_x, mu_y))
         return fx, fy + c.fy_offset
+
+    def _present(self, indices: NDArray[np.intp], x: FloatArray) -> bool:
+        """Whether the states ``indices`` are in the layout and in ``x`` (the friction block alone may be given)."""
+        return bool(indices.size) and x.shape[-1] > int(indices.max())
+
+    def calibrated(
+        self, x: FloatArray, context: StepContext, velocity_errors: bool = False
+    ) -> tuple[WheelKinematics, FloatArray, FloatArray]:
+        """The slips and stiffnesses of the states ``x`` (module docstring): ``(slips, k_x, k_y)``.
+
+        The calibration states of the layout that ``x`` holds act (radius scales and the steering
+        offset on the slips, stiffness scales on k_x, k_y) and, with ``velocity_errors``, the
+        odometry's velocity errors; none present: the context's own, unchanged.
+        """
+        c, layout = context, self.layout
+        kappa, tan_alpha, changed = c.slips.kappa, None, False
+        direction = 1.0 - 2.0 * c.slips.reverse  # -1 in reverse, 1 forward
+        if self._present(layout.radius_scales, x):
+            scale = x[..., layout.radius_scales][..., AXLE_OF_WHEEL]
+            kappa = scale * (kappa + direction) - direction
+            changed = True
+        errors = layout.velocity_errors
+        if velocity_errors and errors.size and c.velocity_slip is not None:
+            e = x[..., errors]  # (..., 2)
+            kappa = kappa + e @ c.velocity_slip[0]
+            tan_alpha = np.tan(c.slips.alpha) - e @ c.velocity_slip[1]
+            changed = True
+        if self._present(layout.steer_offset, x):
+            offset = x[..., layout.steer_offset]  # (..., 1)
+            tan_alpha = (np.tan(c.slips.alpha) if tan_alpha is None else tan_alpha) - direction * self._front * offset
+            changed = True
+        slips = c.slips
+        if changed:
+            if tan_alpha is None:
+                tan_alpha = np.tan(c.slips.alpha)
+            theoretical = theoretical_from_tangent(kappa, tan_alpha, c.slips.reverse)
+            slips = c.slips._replace(kappa=kappa, alpha=np.arctan(tan_alpha), sx=theoretical.sx, sy=theoretical.sy)
+        kx, ky = c.kx, c.ky
+        if self._present(layout.kx_scales, x):
+            kx = kx * x[..., layout.kx_scales][..., AXLE_OF_WHEEL]
+            ky = ky * x[..., layout.ky_scales][..., AXLE_OF_WHEEL]
+        return slips, kx, ky
 
     def wheel_friction(self, states: ArrayLike, context: StepContext) -> tuple[FloatArray, FloatArray]:
         """Each wheel's friction coefficients ``(mu_x, mu_y)`` for each friction state, shape (..., 4).
@@ -360,20 +426,18 @@ class MeasurementModel:
             Shape (..., len(context.z)): a_x, a_y [m/s^2] and, if measured, the
             yaw acceleration [rad/s^2], in :class:`Channel` order.
         """
-        c = context
+        c, layout = context, self.layout
         x = np.asarray(states, dtype=np.float64)
-        errors = self.layout.velocity_errors
-        if errors.size and c.velocity_slip is not None:
-            e = x[..., errors]  # (..., 2)
-            kappa = c.slips.kappa + e @ c.velocity_slip[0]
-            tan_alpha = np.tan(c.slips.alpha) - e @ c.velocity_slip[1]
-            theoretical = theoretical_from_tangent(kappa, tan_alpha, c.slips.reverse)
-            slips = c.slips._replace(kappa=kappa, alpha=np.arctan(tan_alpha), sx=theoretical.sx, sy=theoretical.sy)
-            context = c._replace(slips=slips)
         if c.to_channels is None:
             raise ValueError("a context prepared for forces alone cannot predict the measurement")
-        fx, fy = self.wheel_forces(x, context)
+        slips, kx, ky = self.calibrated(x, c, velocity_errors=True)
+        fx, fy = self._forces(x, c._replace(slips=slips), kx, ky)
         predicted = fx @ c.to_channels[0] + fy @ c.to_channels[1]
+        if layout.steer_offset.size:
+            turn = self._front * x[..., layout.steer_offset]  # the front wheels' d_0, (..., 4)
+            predicted += (fx * turn) @ c.to_channels[1] - (fy * turn) @ c.to_channels[0]
         predicted[..., Channel.AX] += c.drag / self.vehicle.mass
+        if layout.accel_biases.size:
+            predicted[..., : len(layout.accel_biases)] += x[..., layout.accel_biases]
         typed: FloatArray = predicted
         return typed

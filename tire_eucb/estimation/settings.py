@@ -28,6 +28,10 @@ PRIOR_MU = 0.7
 tell apart (wet 0.4-0.6, dry 0.9-1.2), see :attr:`EstimatorSettings.initial_mu`."""
 
 
+CALIBRATION_FLAGS = ("calibrate_radius", "calibrate_stiffness", "calibrate_accel_bias", "calibrate_steer_offset")
+"""The settings that switch calibration states on (doc/calibration_states.md)."""
+
+
 @dataclass(frozen=True)
 class NodeParameter:
     """A setting as the node declares it, ``estimator.<name>``."""
@@ -182,6 +186,41 @@ class EstimatorSettings:
     per_axle: bool = setting(False, "one (mu_x, mu_y) pair per axle instead of one for the vehicle")
     """One (mu_x, mu_y) pair per axle (4 states) instead of one for the vehicle (2 states)
     (:mod:`tire_eucb.estimation.state`)."""
+    per_side: bool = setting(False, "one (mu_x, mu_y) pair per side (left FL, RL; right FR, RR), for split friction")
+    """One (mu_x, mu_y) pair per side (4 states): the left wheels FL, RL on one surface, the right
+    FR, RR on another (split friction, :mod:`tire_eucb.estimation.state`); exclusive with ``per_axle``."""
+
+    # Calibration states (doc/calibration_states.md): slow nuisance states of what a real car gets wrong,
+    # learned where friction is not observable and frozen where it is (:mod:`.ukf`, rule 5).
+    calibrate_radius: bool = setting(False, "estimate a rolling-radius scale per axle (a slip offset)")
+    """Estimate each axle's rolling-radius scale ``s`` (true radius ``s R``), a slip offset
+    ``kappa' = s (1 + kappa) - 1`` (:mod:`.measurement_model`)."""
+    radius_scale_std: float = setting(0.015, "prior standard deviation of the rolling-radius scale [-]", 1e-5, 0.5)
+    """Prior standard deviation of each rolling-radius scale [-]: CAN wheel speeds of real cars are off by
+    about 1 % (tyre wear 8 mm -> 1.2 %, pressure, load)."""
+    radius_scale_random_walk: float = setting(1e-4, "random walk of the rolling-radius scale [1/sqrt(s)]", 0.0, 1.0)
+    """Random walk of each rolling-radius scale [1/sqrt(s)]: 0.1 % in 100 s (tyre warm-up, pressure)."""
+    calibrate_stiffness: bool = setting(False, "estimate slip-stiffness scales per axle and direction")
+    """Estimate a longitudinal and a lateral slip-stiffness scale per axle (multiplying the tyre file's
+    k_x, k_y: pressure, wear, temperature and the tyre itself)."""
+    stiffness_scale_std: float = setting(0.3, "prior standard deviation of the stiffness scales [-]", 1e-4, 2.0)
+    """Prior standard deviation of each stiffness scale [-]: a real tyre's slip stiffness is known to
+    about 30 % before it is measured."""
+    stiffness_scale_random_walk: float = setting(1e-3, "random walk of the stiffness scales [1/sqrt(s)]", 0.0, 1.0)
+    """Random walk of each stiffness scale [1/sqrt(s)]: 1 % in 100 s (warm-up)."""
+    calibrate_accel_bias: bool = setting(False, "estimate the accelerometer's biases b_x, b_y")
+    """Estimate biases ``b_x``, ``b_y`` added to the predicted (a_x, a_y): the IMU's own and what grade,
+    bank and the mount's residue put into the specific force."""
+    accel_bias_std: float = setting(0.5, "prior standard deviation of the accelerometer biases [m/s^2]", 1e-4, 10.0)
+    """Prior standard deviation of each accelerometer bias [m/s^2]: 3 % grade or bank, a 3 degree mount."""
+    accel_bias_random_walk: float = setting(0.01, "random walk of the accelerometer biases [m/s^2/sqrt(s)]", 0.0, 10.0)
+    """Random walk of each bias [m/s^2/sqrt(s)]: 0.1 m/s^2 in 100 s, a change of grade."""
+    calibrate_steer_offset: bool = setting(False, "estimate an offset of the front road-wheel angles")
+    """Estimate an offset added to the front road-wheel angles (steering-sensor zero, alignment)."""
+    steer_offset_std: float = setting(0.0175, "prior standard deviation of the steering offset [rad]", 1e-6, 0.2)
+    """Prior standard deviation of the steering offset [rad]: 1 degree."""
+    steer_offset_random_walk: float = setting(1e-5, "random walk of the steering offset [rad/sqrt(s)]", 0.0, 0.1)
+    """Random walk of the steering offset [rad/sqrt(s)]: nearly a constant."""
 
     def __post_init__(self) -> None:
         positive = ("mu_random_walk", "ax_std", "ay_std", "yaw_acceleration_std", "initial_std", "v_low")
@@ -202,8 +241,16 @@ class EstimatorSettings:
         count = self.gate_accept_after
         if isinstance(count, bool) or not isinstance(count, int) or count < 1:
             raise EstimatorSettingsError(f"setting 'gate_accept_after' must be an integer >= 1, got {count!r}")
-        if not isinstance(self.per_axle, bool):
-            raise EstimatorSettingsError(f"setting 'per_axle' must be true or false, got {self.per_axle!r}")
+        for name in ("per_axle", "per_side", *CALIBRATION_FLAGS):
+            if not isinstance(getattr(self, name), bool):
+                raise EstimatorSettingsError(f"setting {name!r} must be true or false, got {getattr(self, name)!r}")
+        if self.per_axle and self.per_side:
+            raise EstimatorSettingsError("settings 'per_axle' and 'per_side' exclude each other: choose one")
+        for name in ("radius_scale_std", "stiffness_scale_std", "accel_bias_std", "steer_offset_std"):
+            self._require(name, lambda v: v > 0, "> 0")
+        for name in ("radius_scale_random_walk", "stiffness_scale_random_walk", "accel_bias_random_walk",
+                     "steer_offset_random_walk"):  # fmt: skip
+            self._require(name, lambda v: v >= 0, ">= 0")
 
     def _require(self, name: str, ok: Callable[[float], bool], expected: str) -> None:
         require_number(f"setting {name!r}", getattr(self, name), ok, expected, EstimatorSettingsError)

@@ -17,7 +17,10 @@ states are all the accelerations (a_x, a_y) can resolve. Per axle: ``(mu_x, mu_y
 for the front and for the rear tyres, for split conditions along the car (a puddle
 entered by the front axle first, different front and rear tyres); front and rear
 can only be told apart through the yaw acceleration or different utilisation of
-the axles. A friction state's value is the tyre's friction coefficient at its
+the axles. Per side: ``(mu_x, mu_y)`` for the left (FL, RL) and for the right (FR, RR) tyres,
+for split friction (one side on a wet or icy shoulder, the braking that ABS and ESC care about);
+the sides are told apart by the yaw balance (a braking car on split friction yaws towards the
+high side) and the lateral force difference. A friction state's value is the tyre's friction coefficient at its
 nominal load on the present road; the tyre file's load sensitivity still applies on
 top of it. Friction states are random walks (``mu_random_walk``), correlated by
 ``mu_correlation`` in the prior and in the process noise (:attr:`StateLayout.correlation`).
@@ -25,11 +28,18 @@ top of it. Friction states are random walks (``mu_random_walk``), correlated by
 Then, unless ``velocity_correlation`` is 0, the odometry's velocity errors
 (:data:`VELOCITY_ERRORS`): Gauss-Markov processes of standard deviations ``vx_std``,
 ``vy_std``, unbounded, acting in the measurement model's slips.
+
+Then the calibration states that the settings switch on (:data:`CALIBRATION_STATES`,
+doc/calibration_states.md): a rolling-radius scale per axle, a longitudinal and a
+lateral slip-stiffness scale per axle, the accelerometer's biases (b_x, b_y) and the
+steering offset, random walks of small density (:attr:`State.calibration`: the filter
+learns them only while friction is not observed, :mod:`.ukf` rule 5).
 """
 
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass
 from enum import IntEnum
 from functools import cached_property
@@ -38,13 +48,40 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from tire_eucb.estimation.settings import PRIOR_MU, EstimatorSettings
-from tire_eucb.vehicle.wheels import FRONT_WHEELS, N_WHEELS, REAR_WHEELS
+from tire_eucb.vehicle.wheels import FRONT_WHEELS, N_WHEELS, REAR_WHEELS, Wheel
 
 IntArray = NDArray[np.intp]
 FloatArray = NDArray[np.float64]
 
 ALL_WHEELS = tuple(range(N_WHEELS))
 """The wheels FL, FR, RL, RR by index."""
+
+LEFT_WHEELS = (Wheel.FL, Wheel.RL)
+"""The left wheels (split friction's side 0)."""
+
+RIGHT_WHEELS = (Wheel.FR, Wheel.RR)
+"""The right wheels (side 1)."""
+
+AXLE_OF_WHEEL = np.array([0, 0, 1, 1], dtype=np.intp)
+"""For each wheel (FL, FR, RL, RR), its axle (0 front, 1 rear): the index into a per-axle state pair."""
+
+RADIUS_SCALES = ("radius_scale_front", "radius_scale_rear")
+"""Names of the rolling-radius scales, front and rear axle [-]."""
+
+KX_SCALES = ("kx_scale_front", "kx_scale_rear")
+"""Names of the longitudinal slip-stiffness scales, front and rear [-]."""
+
+KY_SCALES = ("ky_scale_front", "ky_scale_rear")
+"""Names of the cornering-stiffness scales, front and rear [-]."""
+
+ACCEL_BIASES = ("accel_bias_x", "accel_bias_y")
+"""Names of the accelerometer biases (b_x, b_y) [m/s^2]."""
+
+STEER_OFFSET = ("steer_offset",)
+"""Name of the steering offset of the front road-wheel angles [rad]."""
+
+CALIBRATION_STATES = RADIUS_SCALES + KX_SCALES + KY_SCALES + ACCEL_BIASES + STEER_OFFSET
+"""Every calibration state's name, in state order (module docstring)."""
 
 VELOCITY_ERRORS = ("vx_error", "vy_error")
 """Names of the odometry's velocity error states, in the order (v_x, v_y) (module docstring)."""
@@ -72,6 +109,19 @@ class AxleState(IntEnum):
     """Lateral friction coefficient of the rear tyres."""
 
 
+class SideState(IntEnum):
+    """State indices of the per-side friction layout."""
+
+    MU_X_LEFT = 0
+    """Longitudinal friction coefficient of the left tyres (FL, RL)."""
+    MU_Y_LEFT = 1
+    """Lateral friction coefficient of the left tyres."""
+    MU_X_RIGHT = 2
+    """Longitudinal friction coefficient of the right tyres (FR, RR)."""
+    MU_Y_RIGHT = 3
+    """Lateral friction coefficient of the right tyres."""
+
+
 @dataclass(frozen=True)
 class State:
     """One filter state (module docstring)."""
@@ -94,10 +144,12 @@ class State:
     friction_axis: str | None = None
     """``"x"`` or ``"y"`` for a friction coefficient, None for any other state."""
     road: int = 0
-    """Surface of a friction state's wheels (0 front or car, 1 rear): states of one surface scale together
-    (:mod:`.ukf`, rule 5)."""
+    """Surface of a friction state's wheels (0 front, left or car, 1 rear or right): states of one surface
+    scale together (:mod:`.ukf`, rule 5)."""
     wheels: tuple[int, ...] = ()
     """Wheels that take their friction from a friction state."""
+    calibration: bool = False
+    """A calibration state (module docstring): learned only while no friction state is observed."""
 
 
 @dataclass(frozen=True)
@@ -182,6 +234,40 @@ class StateLayout:
         """Indices of the velocity error states (v_x, v_y), empty if they are not states."""
         return np.array([self.index(name) for name in VELOCITY_ERRORS if name in self.names], dtype=np.intp)
 
+    def indices(self, names: tuple[str, ...]) -> IntArray:
+        """Indices of the states called ``names``, empty if they are not states (all or none are)."""
+        return np.array([self.index(name) for name in names if name in self.names], dtype=np.intp)
+
+    @cached_property
+    def radius_scales(self) -> IntArray:
+        """Indices of the rolling-radius scales (front, rear), empty if they are not states."""
+        return self.indices(RADIUS_SCALES)
+
+    @cached_property
+    def kx_scales(self) -> IntArray:
+        """Indices of the longitudinal stiffness scales (front, rear), empty if they are not states."""
+        return self.indices(KX_SCALES)
+
+    @cached_property
+    def ky_scales(self) -> IntArray:
+        """Indices of the cornering stiffness scales (front, rear), empty if they are not states."""
+        return self.indices(KY_SCALES)
+
+    @cached_property
+    def accel_biases(self) -> IntArray:
+        """Indices of the accelerometer biases (b_x, b_y), empty if they are not states."""
+        return self.indices(ACCEL_BIASES)
+
+    @cached_property
+    def steer_offset(self) -> IntArray:
+        """Index of the steering offset (one entry), empty if it is not a state."""
+        return self.indices(STEER_OFFSET)
+
+    @cached_property
+    def calibration(self) -> NDArray[np.bool_]:
+        """For each state, whether it is a calibration state (:attr:`State.calibration`)."""
+        return np.array([s.calibration for s in self.states], dtype=bool)
+
     @cached_property
     def prior(self) -> FloatArray:
         """Initial state."""
@@ -233,8 +319,11 @@ class StateLayout:
         return out
 
 
-def state_layout(settings: EstimatorSettings) -> StateLayout:
-    """The filter's states for these settings (module docstring)."""
+def state_layout(settings: EstimatorSettings, prior: Mapping[str, tuple[float, float]] | None = None) -> StateLayout:
+    """The filter's states for these settings (module docstring).
+
+    ``prior``: learned calibration ``(value, std)`` by state name (:func:`calibration_states`).
+    """
     s = settings
     mu0 = float(np.clip(PRIOR_MU if s.initial_mu is None else s.initial_mu, s.mu_min, s.mu_max))
 
@@ -242,7 +331,15 @@ def state_layout(settings: EstimatorSettings) -> StateLayout:
         return State(name, mu0, s.initial_std, s.mu_min, s.mu_max, s.mu_random_walk,
                      friction_axis=axis, road=road, wheels=wheels)  # fmt: skip
 
-    if s.per_axle:
+    if s.per_side:
+        left, right = tuple(LEFT_WHEELS), tuple(RIGHT_WHEELS)
+        states = [
+            friction(SideState.MU_X_LEFT.name.lower(), "x", 0, left),
+            friction(SideState.MU_Y_LEFT.name.lower(), "y", 0, left),
+            friction(SideState.MU_X_RIGHT.name.lower(), "x", 1, right),
+            friction(SideState.MU_Y_RIGHT.name.lower(), "y", 1, right),
+        ]
+    elif s.per_axle:
         front, rear = tuple(FRONT_WHEELS), tuple(REAR_WHEELS)
         states = [
             friction(AxleState.MU_X_FRONT.name.lower(), "x", 0, front),
@@ -258,7 +355,43 @@ def state_layout(settings: EstimatorSettings) -> StateLayout:
     if s.velocity_correlation > 0.0 and min(s.vx_std, s.vy_std) > 0.0:
         for name, std in zip(VELOCITY_ERRORS, (s.vx_std, s.vy_std), strict=True):
             states.append(State(name, 0.0, std, correlation_time=s.velocity_correlation))
+    states.extend(calibration_states(s, prior))
     return StateLayout(tuple(states), s.mu_correlation)
+
+
+CALIBRATION_BOUNDS = {"radius": (0.7, 1.3), "stiffness": (0.3, 3.0), "bias": (-3.0, 3.0), "steer": (-0.1, 0.1)}
+"""Bounds of the calibration states by kind: radius 30 % either way (the shipped car's 13 % error inside),
+stiffness a factor 3, biases 0.3 g, steering offset 6 degrees."""
+
+
+def calibration_states(
+    settings: EstimatorSettings, prior: Mapping[str, tuple[float, float]] | None = None
+) -> list[State]:
+    """The calibration states the settings switch on (module docstring).
+
+    Parameters
+    ----------
+    settings : EstimatorSettings
+        Which, their prior standard deviations and random walks.
+    prior : mapping, optional
+        A learned ``(value, std)`` per state name (:mod:`tire_eucb.estimation.calibration_file`) that
+        replaces the settings' prior of that state; default none.
+    """
+    s, learned = settings, prior or {}
+    kinds = (
+        (s.calibrate_radius, RADIUS_SCALES, 1.0, s.radius_scale_std, s.radius_scale_random_walk, "radius"),
+        (s.calibrate_stiffness, KX_SCALES + KY_SCALES, 1.0, s.stiffness_scale_std, s.stiffness_scale_random_walk,
+         "stiffness"),
+        (s.calibrate_accel_bias, ACCEL_BIASES, 0.0, s.accel_bias_std, s.accel_bias_random_walk, "bias"),
+        (s.calibrate_steer_offset, STEER_OFFSET, 0.0, s.steer_offset_std, s.steer_offset_random_walk, "steer"),
+    )  # fmt: skip
+    states = []
+    for on, names, value, std, walk, kind in kinds:
+        lower, upper = CALIBRATION_BOUNDS[kind]
+        for name in names if on else ():
+            mean, sigma = learned.get(name, (value, std))
+            states.append(State(name, float(np.clip(mean, lower, upper)), sigma, lower, upper, walk, calibration=True))
+    return states
 
 
 def road_change(layout: StateLayout, before: ArrayLike, after: ArrayLike, observed: ArrayLike) -> FloatArray:

@@ -108,7 +108,9 @@ from tire_eucb.estimation.measurement_model import Channel, MeasurementModel, St
 from tire_eucb.estimation.process_model import ProcessModel
 from tire_eucb.estimation.relaxation import RelaxedSlips
 from tire_eucb.estimation.report import EstimateReport
+from tire_eucb.estimation.rolling_radius import free_rolling, radius_measurement, radius_update
 from tire_eucb.estimation.settings import EstimatorSettings
+from tire_eucb.estimation.slip_excitation import stiffness_excited
 from tire_eucb.estimation.state import VELOCITY_ERRORS, road_change, state_layout
 from tire_eucb.models.brush_tire import BrushTire
 from tire_eucb.models.eucb import eucb_model
@@ -200,6 +202,9 @@ class FrictionEstimator:
         self._mu_y_states = tuple(layout.mu_y_states.tolist())
         self._velocity_errors = layout.velocity_errors
         self._nuisance = n > self._n_mu  # states after the friction ones
+        self._calibration = layout.calibration  # the calibration states among them (rule 5)
+        self._arms = np.abs(vehicle.wheel_positions()[:, 0])
+        self._stiffness_observable = np.ones(n, dtype=bool)
         self._lower, self._upper = layout.lower, layout.upper
         self._caps = layout.variance
         self._cap_limits = self._caps * (1.0 + CAP_TOLERANCE)
@@ -267,9 +272,17 @@ class FrictionEstimator:
         self._t = t
         if context is None:
             context = self.model.prepare(measurement)
+        kinematic = context
         context = context._replace(slips=self._relaxed.step(context.slips, dt))
         if math.hypot(measurement.vx, measurement.vy) < self.settings.standstill_speed:
             return self._report(t, reset=reset, standstill=True)
+        if self.layout.radius_scales.size and free_rolling(measurement):
+            self._free_rolling_update(measurement, kinematic)
+        if self.layout.kx_scales.size:
+            calibrated = context._replace(slips=self.model.calibrated(self.x, context)[0])
+            self._stiffness_observable = stiffness_excited(
+                self.layout, calibrated, self.settings, self.model.radii, self._arms
+            )
         innovation = self._innovation(context)
         if innovation is None:
             return self._report(t, reset=reset, rejected_input="measurement model gave a non-finite prediction")
@@ -306,6 +319,16 @@ class FrictionEstimator:
         if (p.diagonal() > self._cap_limits).any():
             p = cap_variances(p, self._caps)
         self._draw_sigma_points(p)
+
+    def _free_rolling_update(self, measurement: VehicleMeasurement, context: StepContext) -> None:
+        """The kinematic measurement of the radius scales (:mod:`.rolling_radius`), sigma points redrawn."""
+        layout = self.layout
+        kx_scale = self.x[layout.kx_scales] if layout.kx_scales.size else np.ones(2)
+        z = radius_measurement(
+            measurement, context, self.model.vehicle.mass, kx_scale, self.model.input_stds, self.model.radii
+        )
+        self.x, p = radius_update(self.x, self.P, layout, z)
+        self._draw_sigma_points(repair_covariance(p))
 
     def _draw_sigma_points(self, p: FloatArray) -> None:
         """Set P (repaired if it is not positive definite) and draw the sigma points about x from it.
@@ -346,14 +369,19 @@ class FrictionEstimator:
         return _Innovation(y, covariance, covariance_inv, pxz, jacobian, excitation(jacobian, r), d2)
 
     def _observed(self, innovation: _Innovation) -> NDArray[np.bool_]:
-        """Rule 5 per state: friction states by their excitation, the nuisance states always.
+        """Rule 5 per state: friction by excitation, velocity errors always, calibration while friction is not.
 
         The velocity errors act in the linear range, where the tyre model is at its best and
-        a force error is theirs to explain, not friction's.
+        a force error is theirs to explain, not friction's. The calibration states
+        (doc/calibration_states.md) are slow: learned in the linear range, where friction
+        cannot explain the force, and frozen (considered: their spread stays in S, their gain
+        is zero) where it can, so that the two never trade a force error between them.
         """
         observed = innovation.excitation >= self.settings.excitation_threshold
         observed[self._n_mu :] = True
-        return observed
+        if observed[: self._n_mu].any():
+            observed[self._calibration] = False
+        return observed & self._stiffness_observable  # the stiffness scales only with enough slip
 
     def _update(self, innovation: _Innovation, observed: NDArray[np.bool_], friction: bool = True) -> None:
         pxz, p_prior, x_prior = innovation.pxz, self.P, self.x
@@ -374,6 +402,7 @@ class FrictionEstimator:
             gain[:n_mu] = 0.0  # frozen: only the nuisance states learn from this step
         else:
             gain[unobserved] = 0.0  # they follow the observed ones instead (rule 5)
+        gain[self._calibration & ~observed] = 0.0  # held: friction observed, or too little slip (rule 5)
         p = p_prior - gain @ pxz.T - pxz @ gain.T + gain @ innovation.covariance @ gain.T
         x = np.minimum(np.maximum(x_prior + gain @ innovation.y, lower), upper)
         if friction and unobserved.size:
