@@ -10,6 +10,7 @@ tire_eucb_node:
     # taken from this file's folder; empty means the shipped config/tires/mf61_eucb.yaml.
     # All four tyres are alike. A valid change takes effect at once (the filter restarts).
     tire_file: ""
+    calibration_file: ""          # learned calibration (doc/calibration_states.md): read at start, written on a clean stop
     # Tyre model of the published forces and of the filter's measurement function:
     # eucb (the paper's model, eq 28), daucb (eq 29) or dugoff (eqs 48-51), for comparison.
     force_model: eucb
@@ -65,6 +66,20 @@ tire_eucb_node:
       relaxation_lateral: 0.4     # m; 0 turns the lag off
       standstill_speed: 1.0       # m/s, no update below: slips and steady-state tyre invalid
       per_axle: false             # one (mu_x, mu_y) per axle (4 states) instead of one for the car
+      per_side: false             # one (mu_x, mu_y) per side (left FL, RL; right FR, RR): split friction
+      # calibration states (doc/calibration_states.md): learned where friction is not observable
+      calibrate_radius: false     # a rolling-radius scale per axle (a slip offset), also from free rolling
+      radius_scale_std: 0.015     # -, prior: CAN wheel speeds are off by about 1 %
+      radius_scale_random_walk: 0.0001 # 1/sqrt(s)
+      calibrate_stiffness: false  # slip-stiffness scales k_x, k_y per axle
+      stiffness_scale_std: 0.3    # -, prior: a real tyre's stiffness is known to about 30 %
+      stiffness_scale_random_walk: 0.001 # 1/sqrt(s)
+      calibrate_accel_bias: false # accelerometer biases b_x, b_y (grade, bank, mount residue)
+      accel_bias_std: 0.5         # m/s^2, prior
+      accel_bias_random_walk: 0.01 # m/s^2/sqrt(s)
+      calibrate_steer_offset: false # an offset of the front road-wheel angles
+      steer_offset_std: 0.0175    # rad, prior: 1 degree
+      steer_offset_random_walk: 0.00001 # rad/sqrt(s)
 
     # Input time without a message after which an input is stale: the outputs that
     # depend on it stop and /diagnostics reports it; they resume when data returns.

@@ -46,3 +46,7 @@ class BagError(TireEucbError):
 
 class OutputError(TireEucbError):
     """An output file or folder cannot be written (a missing folder, a folder or file in the way, no permission)."""
+
+
+class CalibrationFileError(TireEucbError):
+    """A calibration file is unreadable, malformed, or belongs to another vehicle or tyre."""

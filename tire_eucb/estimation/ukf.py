@@ -93,6 +93,7 @@ Rules, in the order a step applies them
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from typing import NamedTuple
 
 import numpy as np
@@ -166,6 +167,9 @@ class FrictionEstimator:
         Tuning; default :class:`EstimatorSettings()`.
     force_model : ForceModel, optional
         Tyre model of the measurement function; default EUCB (eq 28).
+    calibration_prior : mapping, optional
+        Learned (value, std) of calibration states by name, their prior instead of the settings'
+        (:mod:`.calibration_file`); default none.
 
     Attributes
     ----------
@@ -189,9 +193,10 @@ class FrictionEstimator:
         tire: BrushTire,
         settings: EstimatorSettings | None = None,
         force_model: ForceModel = eucb_model,
+        calibration_prior: Mapping[str, tuple[float, float]] | None = None,
     ) -> None:
         self.settings = settings = settings or EstimatorSettings()
-        self.layout = layout = state_layout(settings)
+        self.layout = layout = state_layout(settings, calibration_prior)
         self.process = ProcessModel(layout)
         self.model = MeasurementModel(
             vehicle, tire, layout, force_model, settings.v_low, settings.input_stds(), settings.force_model_error
@@ -232,6 +237,12 @@ class FrictionEstimator:
     def std(self) -> FloatArray:
         """Current standard deviation per state [-]."""
         return np.sqrt(self.P.diagonal()[: self._n_mu])
+
+    def calibration(self) -> dict[str, tuple[float, float]]:
+        """The calibration states' estimate, (value, std) by name (:mod:`.calibration_file`); empty without them."""
+        idx = np.flatnonzero(self.layout.calibration)
+        std = np.sqrt(self.P.diagonal())
+        return {self.layout.names[i]: (float(self.x[i]), float(std[i])) for i in idx}
 
     @property
     def velocity_error(self) -> FloatArray:

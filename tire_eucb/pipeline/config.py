@@ -16,6 +16,7 @@ from typing import Any
 
 from tire_eucb.errors import EstimatorSettingsError, ParameterError, TireEucbError, VehicleFileError
 from tire_eucb.estimation import force_models
+from tire_eucb.estimation.calibration_file import Calibration, read_calibration
 from tire_eucb.estimation.force_models import ForceModel
 from tire_eucb.estimation.settings import EstimatorSettings, node_parameters
 from tire_eucb.models.brush_tire import BrushTire, load_brush_tire
@@ -59,6 +60,10 @@ class PipelineConfig:
     """Where ``tire`` was read from."""
     settings: EstimatorSettings
     """The filter's tuning."""
+    calibration_file: Path | None
+    """Where the calibration is read from and written to (``calibration_file``); None: nowhere."""
+    calibration: Calibration | None
+    """The calibration read from it; None without one (no file given, or none there yet)."""
     force_model_name: str
     """Name of the tyre model of forces and filter."""
     wheel_joints: tuple[str, ...]
@@ -137,11 +142,20 @@ def pipeline_config(values: Mapping[str, Any], source: str = "parameters") -> Pi
         settings = EstimatorSettings(**settings_values)
     except EstimatorSettingsError as err:
         raise ParameterError(str(err).replace("setting '", "parameter 'estimator.")) from None
+    calibration_file = Path(str(v["calibration_file"])) if v["calibration_file"] else None
+    calibration = None
+    if calibration_file is not None and (calibration_file.exists() or calibration_file.is_symlink()):
+        try:
+            calibration = read_calibration(calibration_file, vehicle, tire)
+        except TireEucbError as err:
+            raise ParameterError(f"parameter 'calibration_file': {err}") from None
     return PipelineConfig(
         vehicle=vehicle,
         tire=tire,
         tire_file=tire_file,
         settings=settings,
+        calibration_file=calibration_file,
+        calibration=calibration,
         force_model_name=str(v["force_model"]),
         wheel_joints=as_names(v["joints.wheels"]),
         steer_joints=as_names(v["joints.steer"]),

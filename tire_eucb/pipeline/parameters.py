@@ -103,6 +103,8 @@ _TYPE_NAMES = {float: "a number", int: "an integer", bool: "true or false", str:
 PARAMETERS: tuple[ParameterSpec, ...] = (
     ParameterSpec("tire_file", "", "EUCB tyre YAML; relative paths from the parameter file; empty: the shipped "
                   "config/tires/mf61_eucb.yaml"),
+    ParameterSpec("calibration_file", "", "calibration YAML the filter starts from and the node writes on a clean "
+                  "stop (doc/calibration_states.md); relative paths from the parameter file; empty: none"),
     ParameterSpec("force_model", "eucb", "tyre model of the forces and of the filter's measurement",
                   choices=estimator_model_names()),
     ParameterSpec("joints.wheels", tuple(f"wheel_{w}_joint" for w in WHEEL_NAMES),
@@ -216,11 +218,14 @@ def read_params_file(path: str | Path, node_name: str = NODE_NAME) -> dict[str, 
 
 
 def resolve_tire_file(values: dict[str, ParameterValue], base: Path) -> dict[str, ParameterValue]:
-    """The values with a relative ``tire_file`` made absolute from ``base`` (the parameter file's folder)."""
-    tire_file = str(values["tire_file"])
-    if tire_file and not Path(tire_file).is_absolute():
-        return {**values, "tire_file": str((base / tire_file).resolve())}
-    return values
+    """The values with a relative ``tire_file`` and ``calibration_file`` made absolute from ``base`` (the
+    parameter file's folder)."""
+    out = dict(values)
+    for name in ("tire_file", "calibration_file"):
+        given = str(values[name])
+        if given and not Path(given).is_absolute():
+            out[name] = str((base / given).resolve())
+    return out
 
 
 def write_params_file(path: str | Path, overrides: Mapping[str, Any], node_name: str = NODE_NAME) -> None:

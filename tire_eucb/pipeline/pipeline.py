@@ -160,7 +160,8 @@ class Pipeline:
 
     def _configure(self, config: PipelineConfig) -> None:
         self.config = config
-        self.estimator = FrictionEstimator(config.vehicle, config.tire, config.settings, config.force_model)
+        prior = None if config.calibration is None else config.calibration.prior(config.settings)
+        self.estimator = FrictionEstimator(config.vehicle, config.tire, config.settings, config.force_model, prior)
         self._moment = wheel_moment(config.force_model_name, config.tire)  # the force model's M_z and the tyre's a
         for topic, timeout in monitor_timeouts(config.timeouts).items():
             self.monitors[topic].timeout = timeout
@@ -359,7 +360,7 @@ class Pipeline:
         context = model.prepare(measurement, for_filter=filter_due)
         if filter_due:
             self._pending = (t, measurement, context)
-        fx, fy = model.wheel_forces(self.estimator.mu, context)
+        fx, fy = model.wheel_forces(self.estimator.x, context)  # the calibration states act too
         mz = np.zeros(4) if self._moment is None else model.wheel_moments(self.estimator.mu, context, *self._moment)
         forces = WheelForces(t, fx, fy, context.fz, context.slips.kappa, context.slips.alpha, mz)
         if not np.isfinite((fx, fy, context.fz, forces.kappa, forces.alpha, mz)).all():
