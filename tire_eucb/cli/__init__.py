@@ -35,6 +35,7 @@ COMMANDS: dict[str, tuple[str, str]] = {
         "drive a scenario in the simulator and write a rosbag2 with the truth and estimator files",
     ),
     "replay": ("replay_command", "run bags through the node's pipeline offline and write its outputs"),
+    "calibrate": ("calibrate_command", "learn the calibration states from bags and write a calibration file"),
     "demo": ("demo_command", "simulate a friction step, replay it and print the score"),
     "play": ("play_command", "publish a bag's messages on DDS at the recorded rate, with /clock"),
 }

@@ -99,7 +99,9 @@ def read_calibration(path: str | Path, vehicle: VehicleParameters, tire: BrushTi
     unknown = sorted(set(map(str, data)) - set(_KEYS))
     missing = [key for key in _KEYS if key not in data]
     if unknown or missing:
-        raise CalibrationFileError(f"{path}: {'unknown key ' + repr(unknown[0]) if unknown else 'missing key ' + repr(missing[0])}")
+        raise CalibrationFileError(
+            f"{path}: {'unknown key ' + repr(unknown[0]) if unknown else 'missing key ' + repr(missing[0])}"
+        )
     for key, item in (("vehicle", vehicle), ("tire", tire)):
         if str(data[key]) != digest(item):
             raise CalibrationFileError(
@@ -122,7 +124,9 @@ def read_calibration(path: str | Path, vehicle: VehicleParameters, tire: BrushTi
     out: dict[str, tuple[float, float]] = {}
     for name, entry in states.items():
         if name not in CALIBRATION_STATES:
-            raise CalibrationFileError(f"{path}: unknown state {excerpt(name)} (known: {', '.join(CALIBRATION_STATES)})")
+            raise CalibrationFileError(
+                f"{path}: unknown state {excerpt(name)} (known: {', '.join(CALIBRATION_STATES)})"
+            )
         value, std = _value_and_std(path, name, entry)
         out[str(name)] = (value, std)
     return Calibration(str(data["vehicle"]), str(data["tire"]), learned, out)
@@ -134,7 +138,9 @@ def _value_and_std(path: Path, name: str, entry: Any) -> tuple[float, float]:
     value, std = entry["value"], entry["std"]
     for label, number in (("value", value), ("std", std)):
         if isinstance(number, bool) or not isinstance(number, (int, float)) or not math.isfinite(number):
-            raise CalibrationFileError(f"{path}: state {name!r}: {label} must be a finite number, got {excerpt(number)}")
+            raise CalibrationFileError(
+                f"{path}: state {name!r}: {label} must be a finite number, got {excerpt(number)}"
+            )
     if not std > 0:
         raise CalibrationFileError(f"{path}: state {name!r}: std must be > 0, got {excerpt(std)}")
     return float(value), float(std)

@@ -75,7 +75,7 @@ def radius_measurement(
     context: StepContext,
     mass: float,
     kx_scale: FloatArray,
-    input_stds: tuple[float, float, float, float],
+    input_stds: tuple[float, ...],
     radii: FloatArray,
 ) -> RadiusMeasurement:
     """The kinematic measurement of this step (module docstring).

@@ -50,7 +50,8 @@ from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPo
 from rclpy.subscription import Subscription
 from rclpy.timer import Timer
 
-from tire_eucb.errors import ParameterError
+from tire_eucb.errors import ParameterError, TireEucbError
+from tire_eucb.estimation.calibration_file import write_calibration
 from tire_eucb.node.conversions import (
     CONVERTERS,
     diagnostic_array,
@@ -126,6 +127,22 @@ class TireEucbNode(Node):
     def config(self) -> PipelineConfig:
         """The configuration the pipeline runs on."""
         return self._pipeline.config
+
+    def save_calibration(self) -> None:
+        """Write the learned calibration to ``calibration_file`` (on a clean stop; doc/calibration_states.md).
+
+        Nothing without a file, without calibration states, or before the first filter step; a
+        file that cannot be written is an error in the log, not a traceback.
+        """
+        path, states = self.config.calibration_file, self._pipeline.estimator.calibration()
+        if path is None or not states or self._pipeline.filter_steps == 0:
+            return
+        try:
+            write_calibration(path, states, self.config.vehicle, self.config.tire)
+        except TireEucbError as err:
+            Node.get_logger(self).error(f"calibration not saved: {err}")
+            return
+        Node.get_logger(self).info(f"calibration saved to {path}")
 
     @property
     def pipeline(self) -> Pipeline:

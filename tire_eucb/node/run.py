@@ -65,6 +65,7 @@ def run(argv: list[str]) -> int:
         return EXIT_USAGE
     stop.rclpy_handles_it = True
     node: Node | None = None
+    clean = False  # the spin ended by a stop (signal, shutdown), not by an error
     try:
         # the executor first, at once: a signal while rclpy builds one leaves it half-built (its
         # finaliser raises), and the node takes long enough to build for a signal to land in it
@@ -72,17 +73,21 @@ def run(argv: list[str]) -> int:
         node = TireEucbNode(params_file_folder(argv))
         executor.add_node(node)
         executor.spin()
+        clean = True
     except (KeyboardInterrupt, ExternalShutdownException):
-        pass
+        clean = True
     except (TireEucbError, ParameterException) as err:
         print(f"{NODE_NAME}: error: {err}", file=sys.stderr)
         return EXIT_USAGE
     except RuntimeError:
         if not stop.requested and rclpy.ok():  # no signal and the context alive: a real failure
             raise
+        clean = True
     finally:
         _ignore_signals()
         if node is not None:
+            if clean and isinstance(node, TireEucbNode):
+                node.save_calibration()
             node.destroy_node()
         rclpy.try_shutdown()
         _ignore_signals()  # rclpy put back the handlers it found at init

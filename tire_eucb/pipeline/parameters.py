@@ -218,8 +218,10 @@ def read_params_file(path: str | Path, node_name: str = NODE_NAME) -> dict[str, 
 
 
 def resolve_tire_file(values: dict[str, ParameterValue], base: Path) -> dict[str, ParameterValue]:
-    """The values with a relative ``tire_file`` and ``calibration_file`` made absolute from ``base`` (the
-    parameter file's folder)."""
+    """The values with a relative ``tire_file`` and ``calibration_file`` made absolute from ``base``.
+
+    ``base``: the parameter file's folder.
+    """
     out = dict(values)
     for name in ("tire_file", "calibration_file"):
         given = str(values[name])

@@ -221,7 +221,8 @@ class _Replay:
             self.scorer.add_truth_force(value, stamp_ns)
 
 
-def _missing_inputs(reader: BagReader) -> str | None:
+def missing_inputs(reader: BagReader) -> str | None:
+    """Why the bag cannot give forces (an input role without a usable topic), None if it can."""
     missing = [role for role in ROLES if not reader.present(role)]
     if not missing:
         return None
@@ -277,7 +278,7 @@ def replay_bag(
     folder = bag if bag.is_dir() else bag.parent
     inputs = [("bag", bag), ("--params", params_path), ("the bag's parameter file", folder / BAG_PARAMS)]
     with BagReader(bag, topics) as reader:
-        problem = _missing_inputs(reader)
+        problem = missing_inputs(reader)
         if problem is not None:
             raise BagError(problem)
         span = reader.duration * 1e-9 or 60.0
