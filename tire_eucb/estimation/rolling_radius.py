@@ -12,9 +12,12 @@ share of the force needs:
 
 ``kappa_meas = (1 + kappa_n) / s - 1`` (eq 2 with ``Omega s R`` for ``Omega R``),
 
-linearised at the estimate, ``H = -(1 + kappa_n) / s^2``, an ordinary Kalman update of
-the filter's whole state (x, P) after the unscented one (sequential processing of
-independent measurements, Simon 2006, sec. 6.1; Joseph form). The force the axle
+linearised at the estimate, ``H = -(1 + kappa_n) / s^2``, a Kalman update of the
+filter's (x, P) before the unscented one (sequential processing of independent
+measurements, Simon 2006, sec. 6.1) that moves the radius scales alone: the other
+states' gain is zero (Schmidt's consider update, the Joseph form valid for any gain),
+so that friction never moves on a kinematic measurement through a cross-covariance the
+unscented updates built. The force the axle
 needs is not known either: the total ``m a_x - F_drag`` is, its split between the
 axles is not (which axle drives, rolling resistance), so the share is taken as half
 and its uncertainty, ``|F| / 2`` over the axle's stiffness, goes into the noise, with
@@ -47,6 +50,17 @@ FREE_ROLLING_SPEED = 5.0
 SLIP_FLOOR = 1e-3
 """Floor of the kinematic measurement's standard deviation [-]: tyre slip of rolling resistance,
 road unevenness and the odometry's slow error, which do not average out over one step."""
+
+ITERATIONS = 3
+"""Relinearisations of the update (:func:`radius_update`): 13 % converges to 1e-6 in three."""
+
+SETTLED_STD = 0.002
+"""Standard deviation of a radius scale below which it is settled [-] (the goal's 0.2 %): until both
+are, friction is not updated (:mod:`.ukf`, rule 5), since a slip offset of more than that is a force
+error friction would be blamed for (a 1 % offset is 2.6 m/s^2 of a_x on the shipped car)."""
+
+CRUISE_SLIP_TIME = 2.0
+"""Time constant of the free-rolling slip's mean, and the free rolling it needs before it warns [s]."""
 
 CRUISE_SLIP_WARNING = 0.03
 """Mean free-rolling slip of an axle above which the wheel speeds and the odometry disagree [-]
@@ -111,21 +125,64 @@ def radius_update(
 ) -> tuple[FloatArray, FloatArray]:
     """The Kalman update of (x, P) by the kinematic measurement (module docstring).
 
+    Iterated (:data:`ITERATIONS` relinearisations about the updated estimate, the iterated
+    extended Kalman filter, Bar-Shalom 2001, sec. 10.3.3), so that a radius 13 % off its
+    prior is found in one step, not approached over several.
+
     Returns
     -------
     x, p : ndarray
         Updated state (the radius scales clipped to their bounds) and covariance.
     """
     idx = layout.radius_scales
-    scale = x[idx]
-    h = np.zeros((idx.size, x.size))
-    h[np.arange(idx.size), idx] = -(1.0 + z.needed) / scale**2
-    y = z.slip - ((1.0 + z.needed) / scale - 1.0)
+    others = np.ones(x.size, dtype=bool)
+    others[idx] = False
     r = np.diag(z.std**2)
-    s = h @ p @ h.T + r
-    gain = p @ h.T @ np.linalg.inv(s)
-    x = x + gain @ y
-    x[idx] = np.clip(x[idx], layout.lower[idx], layout.upper[idx])
+    estimate = x
+    for _ in range(ITERATIONS):
+        scale = estimate[idx]
+        h = np.zeros((idx.size, x.size))
+        h[np.arange(idx.size), idx] = -(1.0 + z.needed) / scale**2
+        y = z.slip - ((1.0 + z.needed) / scale - 1.0) - h @ (x - estimate)
+        gain = p @ h.T @ np.linalg.inv(h @ p @ h.T + r)
+        gain[others] = 0.0  # the radius scales alone: friction never trades with the kinematics (Schmidt)
+        estimate = x + gain @ y
+        estimate[idx] = np.clip(estimate[idx], layout.lower[idx], layout.upper[idx])
     a = np.eye(x.size) - gain @ h
-    p = a @ p @ a.T + gain @ r @ gain.T  # Joseph form
-    return x, p
+    return estimate, a @ p @ a.T + gain @ r @ gain.T  # Joseph form
+
+
+class CruiseSlip:
+    """Each axle's mean slip ratio while the car rolls freely, from the file's radius: a wrong radius's signature.
+
+    An exponential mean of time constant :data:`CRUISE_SLIP_TIME` over the free-rolling steps
+    (:func:`free_rolling`); :meth:`warning` says so once an axle's passes
+    :data:`CRUISE_SLIP_WARNING` after at least that long of free rolling. A freely rolling
+    tyre slips by a few tenths of a per cent, so more is the wheel speeds and the odometry
+    disagreeing: a rolling radius wrong (``vehicle.wheel_radius_*``), or a wheel-speed scale.
+    """
+
+    def __init__(self) -> None:
+        self.reset()
+
+    def reset(self) -> None:
+        """Forget the mean."""
+        self.mean = np.zeros(2)
+        self.seconds = 0.0
+
+    def add(self, kappa: FloatArray, dt: float) -> None:
+        """One free-rolling step of ``dt`` [s] with the wheels' slip ratios ``kappa`` (FL, FR, RL, RR)."""
+        axle = np.bincount(AXLE_OF_WHEEL, weights=kappa, minlength=2) / 2.0
+        weight = 1.0 - np.exp(-max(dt, 0.0) / CRUISE_SLIP_TIME) if self.seconds > 0.0 else 1.0
+        self.mean = self.mean + weight * (axle - self.mean)
+        self.seconds += max(dt, 0.0)
+
+    def warning(self) -> str | None:
+        """The diagnostic's sentence, None while the mean slip is plausible (class docstring)."""
+        if self.seconds < CRUISE_SLIP_TIME or np.abs(self.mean).max() <= CRUISE_SLIP_WARNING:
+            return None
+        worst = self.mean[np.argmax(np.abs(self.mean))]
+        return (
+            f"wheel speeds imply {100.0 * worst:.1f} % slip while cruising (front {100.0 * self.mean[0]:.1f} %, "
+            f"rear {100.0 * self.mean[1]:.1f} %): rolling radius wrong?"
+        )

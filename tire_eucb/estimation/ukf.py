@@ -109,7 +109,13 @@ from tire_eucb.estimation.measurement_model import Channel, MeasurementModel, St
 from tire_eucb.estimation.process_model import ProcessModel
 from tire_eucb.estimation.relaxation import RelaxedSlips
 from tire_eucb.estimation.report import EstimateReport
-from tire_eucb.estimation.rolling_radius import free_rolling, radius_measurement, radius_update
+from tire_eucb.estimation.rolling_radius import (
+    SETTLED_STD,
+    CruiseSlip,
+    free_rolling,
+    radius_measurement,
+    radius_update,
+)
 from tire_eucb.estimation.settings import EstimatorSettings
 from tire_eucb.estimation.slip_excitation import stiffness_excited
 from tire_eucb.estimation.state import VELOCITY_ERRORS, road_change, state_layout
@@ -219,6 +225,8 @@ class FrictionEstimator:
         self._gates = {dim: float(chi2.ppf(settings.gate_probability, dim)) for dim in MEASURED_CHANNELS}
         self._noise = {dim: settings.measurement_covariance(dim > min(MEASURED_CHANNELS)) for dim in MEASURED_CHANNELS}
         self.resets = 0
+        self.cruise_slip = CruiseSlip()
+        """The free-rolling slip from the file's radius (:mod:`.rolling_radius`): a wrong radius's diagnostic."""
         self._initialise()
 
     def _initialise(self) -> None:
@@ -227,6 +235,7 @@ class FrictionEstimator:
         self._t: float | None = None
         self._gated_in_a_row = 0
         self._relaxed.reset()
+        self.cruise_slip.reset()
 
     @property
     def mu(self) -> FloatArray:
@@ -287,8 +296,10 @@ class FrictionEstimator:
         context = context._replace(slips=self._relaxed.step(context.slips, dt))
         if math.hypot(measurement.vx, measurement.vy) < self.settings.standstill_speed:
             return self._report(t, reset=reset, standstill=True)
-        if self.layout.radius_scales.size and free_rolling(measurement):
-            self._free_rolling_update(measurement, kinematic)
+        if free_rolling(measurement):
+            self.cruise_slip.add(kinematic.slips.kappa, dt)
+            if self.layout.radius_scales.size:
+                self._free_rolling_update(measurement, kinematic)
         if self.layout.kx_scales.size:
             calibrated = context._replace(slips=self.model.calibrated(self.x, context)[0])
             self._stiffness_observable = stiffness_excited(
@@ -390,6 +401,9 @@ class FrictionEstimator:
         """
         observed = innovation.excitation >= self.settings.excitation_threshold
         observed[self._n_mu :] = True
+        radius = self.layout.radius_scales
+        if radius.size and (self.P.diagonal()[radius] > SETTLED_STD**2).any():
+            observed[: self._n_mu] = False  # an unknown slip offset is a force error friction must not take
         if observed[: self._n_mu].any():
             observed[self._calibration] = False
         return observed & self._stiffness_observable  # the stiffness scales only with enough slip

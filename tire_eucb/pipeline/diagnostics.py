@@ -16,7 +16,9 @@ may come in their own joint_states messages), ``odom`` and ``imu``
     the last step did (updated, frozen, gated, standstill), filter steps, resets.
     STALE before the first step or when the last is older than the joint_states
     timeout plus one filter period; ERROR when the estimate is not finite or the
-    tyre model gave a non-finite force since the previous snapshot; WARN when
+    tyre model gave a non-finite force since the previous snapshot; WARN when the
+    wheel speeds imply a slip of more than 3 % while the car rolls freely (a rolling
+    radius wrong, :class:`~tire_eucb.estimation.rolling_radius.CruiseSlip`), when
     the last step was frozen (friction not observable: too little excitation) or
     gated (an outlier); else OK.
 ``<node>: tire forces``
@@ -186,6 +188,8 @@ def _estimator_status(
     if age > config.timeouts["joint_states"] + config.estimator_period:
         return DiagnosticRecord(name, Level.STALE, f"no filter step for {age:.3f} s", node_name, values)
     summary = f"mu_x {estimate.mu_x:.3f}, mu_y {estimate.mu_y:.3f}"
+    if health.radius_warning is not None:
+        return DiagnosticRecord(name, Level.WARN, f"{summary}; {health.radius_warning}", node_name, values)
     if estimate.frozen:
         return DiagnosticRecord(
             name, Level.WARN, f"{summary}; frozen: too little excitation to observe friction", node_name, values

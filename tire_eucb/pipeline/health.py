@@ -114,6 +114,8 @@ class PipelineHealth:
     """Pipeline resets so far (time jumps and reconfigurations)."""
     estimate: EstimateReport | None
     """The latest filter report, None before the first step."""
+    radius_warning: str | None = None
+    """The free-rolling slip's diagnostic (:class:`~tire_eucb.estimation.rolling_radius.CruiseSlip`), None: none."""
 
 
 def reason_kind(reason: str) -> str:

@@ -298,6 +298,7 @@ class Pipeline:
             filter_steps=self.filter_steps,
             resets=self.resets,
             estimate=self.latest_estimate,
+            radius_warning=self.estimator.cruise_slip.warning(),
         )
 
     def _stamp_problem(self, topic: str, stamp: float) -> str | None:
