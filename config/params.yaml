@@ -68,6 +68,7 @@ tire_eucb_node:
       per_axle: false             # one (mu_x, mu_y) per axle (4 states) instead of one for the car
       per_side: false             # one (mu_x, mu_y) per side (left FL, RL; right FR, RR): split friction
       # calibration states (doc/calibration_states.md): learned where friction is not observable
+      calibration_hold: true      # hold the calibration states while friction is observed (false: a road of known friction)
       calibrate_radius: false     # a rolling-radius scale per axle (a slip offset), also from free rolling
       radius_scale_std: 0.015     # -, prior: CAN wheel speeds are off by about 1 %
       radius_scale_random_walk: 0.0001 # 1/sqrt(s)

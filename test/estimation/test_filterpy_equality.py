@@ -30,13 +30,28 @@ def _measurement_function(x: np.ndarray, est: FrictionEstimator, context: StepCo
     return est.model.predict(x, context)
 
 
-@pytest.mark.parametrize("per_axle", [False, True])
-@pytest.mark.parametrize("velocity_correlation", [0.0, 1.0])
-def test_predict_and_update_equal_filterpys_ukf(per_axle, velocity_correlation):
+CALIBRATION = {
+    "per_side": True, "velocity_correlation": 0.0, "vx_std": 0.0, "vy_std": 0.0, "wheel_speed_std": 0.0,
+    "yaw_rate_std": 0.0, "calibration_hold": False, "calibrate_stiffness": True, "calibrate_accel_bias": True,
+    "calibrate_steer_offset": True, "stiffness_scale_std": 0.05, "accel_bias_std": 0.1, "steer_offset_std": 0.002,
+}  # fmt: skip
+"""Per-side friction with the calibration states of the unscented update, their rules off: held never
+(``calibration_hold``), the stiffness scales observable at any slip (noise-free inputs). The radius
+scales' kinematic update is a linear update of its own (:mod:`tire_eucb.estimation.rolling_radius`)."""
+
+
+@pytest.mark.parametrize(
+    "layout",
+    [{"per_axle": False}, {"per_axle": True}, {"per_axle": False, "velocity_correlation": 1.0},
+     {"per_axle": True, "velocity_correlation": 1.0}, CALIBRATION],
+    ids=["vehicle", "axle", "vehicle-velocity", "axle-velocity", "side-calibration"],
+)  # fmt: skip
+def test_predict_and_update_equal_filterpys_ukf(layout):
     settings = replace(
-        SETTINGS, excitation_threshold=0.0, gate_probability=0.999999, per_axle=per_axle, initial_std=0.1,
-        velocity_correlation=velocity_correlation, relaxation_longitudinal=0.15, relaxation_lateral=0.4,
+        SETTINGS, excitation_threshold=0.0, gate_probability=0.999999, initial_std=0.1, velocity_correlation=0.0,
+        relaxation_longitudinal=0.15, relaxation_lateral=0.4,
     )  # fmt: skip
+    settings = replace(settings, **layout)
     est = FrictionEstimator(CAR, TIRE, settings)
     n = est.layout.size
     points = MerweScaledSigmaPoints(n, SIGMA_ALPHA, SIGMA_BETA, SIGMA_KAPPA, sqrt_method=upper_sqrt)
@@ -76,3 +91,6 @@ def test_predict_and_update_equal_filterpys_ukf(per_axle, velocity_correlation):
         np.testing.assert_allclose(est.P, ukf.P, rtol=0, atol=TOLERANCE)
     assert compared == {"predict": 4, "update": 36}
     assert np.abs(est.x[: est.layout.n_friction] - est.layout.prior[: est.layout.n_friction]).max() > 0.01  # it moved
+    calibration = est.layout.calibration
+    if calibration.any():  # the calibration states took part: they moved
+        assert np.abs(est.x[calibration] - est.layout.prior[calibration]).min() > 1e-4

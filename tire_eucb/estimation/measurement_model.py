@@ -72,9 +72,10 @@ acting at every sigma point when the layout has it:
 - accelerometer biases ``b_x``, ``b_y``: added to the predicted (a_x, a_y), what the
   accelerometer measures beyond the forces;
 - steering offset ``d_0``, added to the front road-wheel angles: the front wheel frame
-  turns by ``d_0``, so ``tan(alpha) -= d d_0`` (``V_cy' = V_cy - V_cx d_0``) and, first
-  order in ``d_0``, ``dC_x/dd = C_y``, ``dC_y/dd = -C_x`` (the matrices above), so the
-  front wheels add ``d_0 (F_x C_y - F_y C_x)`` to the channels.
+  turns by ``d_0``: to first order ``V_cx' = V_cx + V_cy d_0``, ``V_cy' = V_cy - V_cx d_0``,
+  so ``kappa -= (1 + d kappa) tan(alpha) d_0`` and ``tan(alpha) -= d d_0``; and
+  ``dC_x/dd = C_y``, ``dC_y/dd = -C_x`` (the matrices above), so the front wheels add
+  ``d_0 (F_x C_y - F_y C_x)`` to the channels.
 """
 
 from __future__ import annotations
@@ -363,8 +364,10 @@ class MeasurementModel:
             tan_alpha = np.tan(c.slips.alpha) - e @ c.velocity_slip[1]
             changed = True
         if self._present(layout.steer_offset, x):
-            offset = x[..., layout.steer_offset]  # (..., 1)
-            tan_alpha = (np.tan(c.slips.alpha) if tan_alpha is None else tan_alpha) - direction * self._front * offset
+            turn = self._front * x[..., layout.steer_offset]  # the front wheels' d_0, (..., 4)
+            before = np.tan(c.slips.alpha) if tan_alpha is None else tan_alpha
+            kappa = kappa - (1.0 + direction * kappa) * before * turn
+            tan_alpha = before - direction * turn
             changed = True
         slips = c.slips
         if changed:

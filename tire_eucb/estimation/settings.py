@@ -192,6 +192,10 @@ class EstimatorSettings:
 
     # Calibration states (doc/calibration_states.md): slow nuisance states of what a real car gets wrong,
     # learned where friction is not observable and frozen where it is (:mod:`.ukf`, rule 5).
+    calibration_hold: bool = setting(True, "hold the calibration states while friction is observed")
+    """Hold the calibration states (a zero gain, their spread kept in S) while a friction state is
+    observed (:mod:`.ukf`, rule 5), so that friction and calibration never trade a force error; false
+    learns them at every step, for a drive on a road of known friction."""
     calibrate_radius: bool = setting(False, "estimate a rolling-radius scale per axle (a slip offset)")
     """Estimate each axle's rolling-radius scale ``s`` (true radius ``s R``), a slip offset
     ``kappa' = s (1 + kappa) - 1`` (:mod:`.measurement_model`)."""
@@ -241,7 +245,7 @@ class EstimatorSettings:
         count = self.gate_accept_after
         if isinstance(count, bool) or not isinstance(count, int) or count < 1:
             raise EstimatorSettingsError(f"setting 'gate_accept_after' must be an integer >= 1, got {count!r}")
-        for name in ("per_axle", "per_side", *CALIBRATION_FLAGS):
+        for name in ("per_axle", "per_side", "calibration_hold", *CALIBRATION_FLAGS):
             if not isinstance(getattr(self, name), bool):
                 raise EstimatorSettingsError(f"setting {name!r} must be true or false, got {getattr(self, name)!r}")
         if self.per_axle and self.per_side:

@@ -61,10 +61,10 @@ def stiffness_excited(
     inv_speed = 1.0 / np.maximum(np.abs(slips.vcx), s.v_low)
     kappa_noise = np.hypot(s.wheel_speed_std * radii, s.vx_std) * inv_speed
     alpha_noise = np.hypot(s.vy_std, s.yaw_rate_std * arms) * inv_speed
-    kappa_ratio = np.abs(slips.kappa) / kappa_noise
-    alpha_ratio = np.abs(np.tan(slips.alpha)) / alpha_noise
-    axle_kappa = np.bincount(AXLE_OF_WHEEL, weights=kappa_ratio, minlength=2) / 2.0
-    axle_alpha = np.bincount(AXLE_OF_WHEEL, weights=alpha_ratio, minlength=2) / 2.0
-    out[layout.kx_scales] = axle_kappa >= SLIP_TO_NOISE
-    out[layout.ky_scales] = axle_alpha >= SLIP_TO_NOISE
+    pairs = ((layout.kx_scales, np.abs(slips.kappa), kappa_noise), (layout.ky_scales, np.abs(np.tan(slips.alpha)),
+             alpha_noise))  # fmt: skip
+    for states, slip, noise in pairs:
+        axle_slip = np.bincount(AXLE_OF_WHEEL, weights=slip, minlength=2)
+        axle_noise = np.bincount(AXLE_OF_WHEEL, weights=noise, minlength=2)
+        out[states] = axle_slip >= SLIP_TO_NOISE * axle_noise  # noise-free inputs: any slip
     return out

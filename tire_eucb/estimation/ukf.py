@@ -404,7 +404,7 @@ class FrictionEstimator:
         radius = self.layout.radius_scales
         if radius.size and (self.P.diagonal()[radius] > SETTLED_STD**2).any():
             observed[: self._n_mu] = False  # an unknown slip offset is a force error friction must not take
-        if observed[: self._n_mu].any():
+        if self.settings.calibration_hold and observed[: self._n_mu].any():
             observed[self._calibration] = False
         return observed & self._stiffness_observable  # the stiffness scales only with enough slip
 
