@@ -190,6 +190,7 @@ class MeasurementModel:
         self._px, self._py = positions[:, 0].copy(), positions[:, 1].copy()
         self.radii = np.asarray(vehicle.wheel_radii(), dtype=np.float64)
         """Rolling radius of each wheel [m]."""
+        self._calibrating = bool(layout.calibration.any())
         self._front = np.zeros(N_WHEELS)
         self._front[list(FRONT_WHEELS)] = 1.0
 
@@ -351,6 +352,8 @@ class MeasurementModel:
         odometry's velocity errors; none present: the context's own, unchanged.
         """
         c, layout = context, self.layout
+        if not self._calibrating and not (velocity_errors and layout.velocity_errors.size):
+            return c.slips, c.kx, c.ky
         kappa, tan_alpha, changed = c.slips.kappa, None, False
         direction = 1.0 - 2.0 * c.slips.reverse  # -1 in reverse, 1 forward
         if self._present(layout.radius_scales, x):
