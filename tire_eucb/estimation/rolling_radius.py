@@ -48,8 +48,17 @@ FREE_ROLLING_SPEED = 5.0
 """Least speed of free rolling [m/s]: below it the spin speed's quantisation is a large slip."""
 
 SLIP_FLOOR = 1e-3
-"""Floor of the kinematic measurement's standard deviation [-]: tyre slip of rolling resistance,
-road unevenness and the odometry's slow error, which do not average out over one step."""
+"""Floor of the kinematic measurement's standard deviation [-], and of the radius scales' after it:
+tyre slip of rolling resistance, the force's split between the axles, the odometry's slow error,
+errors that are biases and do not average out over steps (measured: the rear scale 0.1-0.2 % off
+on the simulator, the front driving: true slips +0.11 % and -0.06 % in cruise)."""
+
+STD_FLOOR = 1e-3
+"""Floor of the radius scales' standard deviation after the update [-]: the measurement's error is mostly a
+bias (:data:`SLIP_FLOOR`) that does not average out over steps, and a scale that claims more is too confident
+for friction. Measured on the simulator's 82 s drive (doc/calibration_states.md), the dry-road minimum of
+the friction report with the filter's radius exact / 1 % / 13 % off: no floor (std 0.02 %) 0.18 / 0.19 /
+0.35; 5e-4: 0.15 / 0.16 / 0.27; 1e-3: 0.30 / 0.32 / 0.60."""
 
 ITERATIONS = 3
 """Relinearisations of the update (:func:`radius_update`): 13 % converges to 1e-6 in three."""
@@ -91,6 +100,7 @@ def radius_measurement(
     kx_scale: FloatArray,
     input_stds: tuple[float, ...],
     radii: FloatArray,
+    ax_bias: float = 0.0,
 ) -> RadiusMeasurement:
     """The kinematic measurement of this step (module docstring).
 
@@ -108,10 +118,12 @@ def radius_measurement(
         White noise of (v_x, v_y, yaw rate, spin speed) (:meth:`.settings.EstimatorSettings.input_stds`).
     radii : ndarray
         Rolling radius of each wheel [m], shape (4,).
+    ax_bias : float
+        The estimate's accelerometer bias b_x [m/s^2], taken off the measured a_x.
     """
     c = context
     axle_kx = np.bincount(AXLE_OF_WHEEL, weights=c.kx, minlength=2) * kx_scale
-    share = 0.5 * (mass * measurement.ax - c.drag)  # each axle's half of the force [N]
+    share = 0.5 * (mass * (measurement.ax - ax_bias) - c.drag)  # each axle's half of the force [N]
     needed = share / axle_kx
     slip = np.bincount(AXLE_OF_WHEEL, weights=c.slips.kappa, minlength=2) / 2.0
     speed = max(abs(measurement.vx), FREE_ROLLING_SPEED)
@@ -149,7 +161,13 @@ def radius_update(
         estimate = x + gain @ y
         estimate[idx] = np.clip(estimate[idx], layout.lower[idx], layout.upper[idx])
     a = np.eye(x.size) - gain @ h
-    return estimate, a @ p @ a.T + gain @ r @ gain.T  # Joseph form
+    p = a @ p @ a.T + gain @ r @ gain.T  # Joseph form
+    # the measurement's error is mostly a bias (the force split, rolling resistance), which does not
+    # average out: the scales' standard deviation is kept at the floor or above (row and column scaled)
+    std = np.sqrt(p.diagonal()[idx])
+    scale = np.ones(x.size)
+    scale[idx] = np.maximum(STD_FLOOR / std, 1.0)
+    return estimate, p * (scale[:, None] * scale)
 
 
 class CruiseSlip:

@@ -319,7 +319,7 @@ class FrictionEstimator:
             if self._gated_in_a_row < self.settings.gate_accept_after:
                 return self._report(t, reset=reset, gated=True, innovation=innovation, observed=observed)
             change = True
-            self._draw_sigma_points(self.layout.covariance.copy())
+            self._draw_sigma_points(self._reopened())
             reopened = self._innovation(context)
             if reopened is not None:
                 innovation = reopened
@@ -342,12 +342,27 @@ class FrictionEstimator:
             p = cap_variances(p, self._caps)
         self._draw_sigma_points(p)
 
+    def _reopened(self) -> FloatArray:
+        """P re-opened for a change of friction (rule 6): the friction block at its prior, uncorrelated with the rest.
+
+        The calibration states keep what they learned: a new road is not a new car.
+        """
+        if not self._calibration.any():
+            return self.layout.covariance.copy()
+        n_mu = self._n_mu
+        p = self.P.copy()
+        p[:n_mu, :] = 0.0
+        p[:, :n_mu] = 0.0
+        p[:n_mu, :n_mu] = self.layout.covariance[:n_mu, :n_mu]
+        return p
+
     def _free_rolling_update(self, measurement: VehicleMeasurement, context: StepContext) -> None:
         """The kinematic measurement of the radius scales (:mod:`.rolling_radius`), sigma points redrawn."""
         layout = self.layout
         kx_scale = self.x[layout.kx_scales] if layout.kx_scales.size else np.ones(2)
+        bias = float(self.x[layout.accel_biases[0]]) if layout.accel_biases.size else 0.0
         z = radius_measurement(
-            measurement, context, self.model.vehicle.mass, kx_scale, self.model.input_stds, self.model.radii
+            measurement, context, self.model.vehicle.mass, kx_scale, self.model.input_stds, self.model.radii, bias
         )
         self.x, p = radius_update(self.x, self.P, layout, z)
         self._draw_sigma_points(repair_covariance(p))
