@@ -67,6 +67,7 @@ tire_eucb_node:
       standstill_speed: 1.0       # m/s, no update below: slips and steady-state tyre invalid
       per_axle: false             # one (mu_x, mu_y) per axle (4 states) instead of one for the car
       per_side: false             # one (mu_x, mu_y) per side (left FL, RL; right FR, RR): split friction
+      yaw_acceleration_channel: false # the gyro's derivative as a third channel: the yaw balance (for per_side)
       # calibration states (doc/calibration_states.md): learned where friction is not observable
       calibration_hold: true      # hold the calibration states while friction is observed (false: a road of known friction)
       calibrate_radius: false     # a rolling-radius scale per axle (a slip offset), also from free rolling

@@ -10,7 +10,7 @@ from tire_eucb.errors import EstimatorSettingsError
 from tire_eucb.estimation.measurement import VehicleMeasurement
 from tire_eucb.estimation.measurement_model import Channel, MeasurementModel
 from tire_eucb.estimation.settings import EstimatorSettings
-from tire_eucb.estimation.state import CALIBRATION_STATES, SideState, state_layout
+from tire_eucb.estimation.state import CALIBRATION_STATES, SideState, road_change, state_layout
 from tire_eucb.estimation.ukf import FrictionEstimator
 from tire_eucb.vehicle.wheels import Wheel
 
@@ -89,6 +89,11 @@ def test_per_side_friction_takes_each_sides_wheels():
     assert layout.friction_names == ("mu_x_left", "mu_y_left", "mu_x_right", "mu_y_right")
     assert layout.wheel_mu_x.tolist() == [SideState.MU_X_LEFT, SideState.MU_X_RIGHT] * 2
     assert layout.road.tolist() == [0, 0, 1, 1]
+    rho = layout.friction_correlation
+    assert layout.correlation[:4, :4].tolist() == [[1, rho, 0, 0], [rho, 1, 0, 0], [0, 0, 1, rho], [0, 0, rho, 1]]
+    # the other side says nothing of this one: an unobserved side keeps its value
+    np.testing.assert_array_equal(road_change(layout, np.full(4, 0.7), [0.35, 0.7, 0.7, 0.7],
+                                              [True, False, False, False]), [np.log(0.5)] * 2 + [0.0] * 2)  # fmt: skip
     with pytest.raises(EstimatorSettingsError, match="'per_axle' and 'per_side' exclude each other"):
         EstimatorSettings(per_axle=True, per_side=True)
 

@@ -190,6 +190,13 @@ class EstimatorSettings:
     """One (mu_x, mu_y) pair per side (4 states): the left wheels FL, RL on one surface, the right
     FR, RR on another (split friction, :mod:`tire_eucb.estimation.state`); exclusive with ``per_axle``."""
 
+    yaw_acceleration_channel: bool = setting(
+        False, "measure the yaw acceleration (the gyro's derivative): the yaw balance"
+    )
+    """Give the filter the yaw acceleration, the low-passed derivative of the gyro's yaw rate
+    (:mod:`tire_eucb.pipeline.yaw_acceleration`), as a third channel: the yaw balance, which alone tells
+    the sides apart under split-friction braking (``per_side``) and the front from the rear."""
+
     # Calibration states (doc/calibration_states.md): slow nuisance states of what a real car gets wrong,
     # learned where friction is not observable and frozen where it is (:mod:`.ukf`, rule 5).
     calibration_hold: bool = setting(True, "hold the calibration states while friction is observed")
@@ -245,7 +252,7 @@ class EstimatorSettings:
         count = self.gate_accept_after
         if isinstance(count, bool) or not isinstance(count, int) or count < 1:
             raise EstimatorSettingsError(f"setting 'gate_accept_after' must be an integer >= 1, got {count!r}")
-        for name in ("per_axle", "per_side", "calibration_hold", *CALIBRATION_FLAGS):
+        for name in ("per_axle", "per_side", "yaw_acceleration_channel", "calibration_hold", *CALIBRATION_FLAGS):
             if not isinstance(getattr(self, name), bool):
                 raise EstimatorSettingsError(f"setting {name!r} must be true or false, got {getattr(self, name)!r}")
         if self.per_axle and self.per_side:

@@ -162,10 +162,15 @@ class StateLayout:
         The entries; friction states first (the report's ``mu`` is the first block).
     friction_correlation : float
         Correlation of every two friction states in the prior and in the random walk [-].
+    separate_roads : bool
+        Whether an unobserved surface keeps its friction (per side) or follows the observed one (module docstring).
     """
 
     states: tuple[State, ...]
     friction_correlation: float = 0.0
+    separate_roads: bool = False
+    """The roads are told apart by the layout's purpose (per side: split friction): a friction state none of
+    whose surface is observed keeps its value instead of following the other surface (:func:`road_change`)."""
 
     def __post_init__(self) -> None:
         axes = [s.friction_axis is not None for s in self.states]
@@ -282,11 +287,13 @@ class StateLayout:
     def correlation(self) -> FloatArray:
         """Correlation matrix of the prior and of the random walks, shape (n, n).
 
-        Friction states correlated by ``friction_correlation``, every other state uncorrelated.
+        Friction states correlated by ``friction_correlation`` (with :attr:`separate_roads` only those of one
+        surface: the sides of a split-friction road are independent), every other state uncorrelated.
         """
         rho, n_mu = self.friction_correlation, self.n_friction
         c = np.eye(self.size)
-        c[:n_mu, :n_mu] = (1.0 - rho) * np.eye(n_mu) + rho * np.ones((n_mu, n_mu))
+        together = self.same_road if self.separate_roads else np.ones((n_mu, n_mu), dtype=bool)
+        c[:n_mu, :n_mu] = (1.0 - rho) * np.eye(n_mu) + rho * together
         return c
 
     @cached_property
@@ -356,7 +363,7 @@ def state_layout(settings: EstimatorSettings, prior: Mapping[str, tuple[float, f
         for name, std in zip(VELOCITY_ERRORS, (s.vx_std, s.vy_std), strict=True):
             states.append(State(name, 0.0, std, correlation_time=s.velocity_correlation))
     states.extend(calibration_states(s, prior))
-    return StateLayout(tuple(states), s.mu_correlation)
+    return StateLayout(tuple(states), s.mu_correlation, separate_roads=s.per_side)
 
 
 CALIBRATION_BOUNDS = {"radius": (0.7, 1.3), "stiffness": (0.3, 3.0), "bias": (-3.0, 3.0), "steer": (-0.1, 0.1)}
@@ -399,7 +406,8 @@ def road_change(layout: StateLayout, before: ArrayLike, after: ArrayLike, observ
 
     The geometric mean of ``after / before`` over the observed states of the state's surface
     (:attr:`StateLayout.road`), or over all observed states if none of its surface is (one
-    surface under the car); 0 if nothing is observed.
+    surface under the car; 0 instead with :attr:`StateLayout.separate_roads`: the other side of
+    a split-friction road says nothing of this one); 0 if nothing is observed.
 
     Parameters
     ----------
@@ -421,6 +429,6 @@ def road_change(layout: StateLayout, before: ArrayLike, after: ArrayLike, observ
     log_change = np.where(seen, np.log(np.asarray(after, dtype=np.float64) / np.asarray(before, dtype=np.float64)), 0.0)
     same = layout.same_road & seen  # [state, observed state of its surface]
     counts = same.sum(axis=1)
-    car = log_change.sum() / np.count_nonzero(seen)
+    car = 0.0 if layout.separate_roads else log_change.sum() / np.count_nonzero(seen)
     change: FloatArray = np.where(counts > 0, (same @ log_change) / np.maximum(counts, 1), car)
     return change

@@ -68,6 +68,7 @@ from tire_eucb.pipeline.input_table import STEER, input_spec, monitor_timeouts
 from tire_eucb.pipeline.inputs import ImuInput, JointStateInput, OdometryInput, PipelineInput
 from tire_eucb.pipeline.ordering import StampOrder
 from tire_eucb.pipeline.stamp_jumps import StampJumps
+from tire_eucb.pipeline.yaw_acceleration import YawAcceleration
 
 FloatArray = NDArray[np.float64]
 
@@ -173,6 +174,7 @@ class Pipeline:
         self._last_filter_stamp: float | None = None
         self._pending: tuple[float, VehicleMeasurement, StepContext] | None = None
         self.latest_estimate: EstimateReport | None = None
+        self._yaw_acceleration = YawAcceleration()
         self._jumps.clear()
         for monitor in self.monitors.values():
             monitor.restart()
@@ -322,6 +324,8 @@ class Pipeline:
             return self._drop(topic, problem)
         self.monitors[topic].accept(msg.stamp)
         self._latest[topic] = msg
+        if isinstance(msg, ImuInput):
+            self._yaw_acceleration.add(msg.stamp, msg.yaw_rate)
         return StepResult()
 
     def _joint_states(self, msg: JointStateInput) -> StepResult:
@@ -352,9 +356,11 @@ class Pipeline:
         odom, imu, steer = self._latest.get("odom"), self._latest.get("imu"), self._steer
         assert isinstance(odom, OdometryInput) and isinstance(imu, ImuInput) and steer is not None  # fresh: received
         vx, vy = _velocity_at(odom, imu, t)
+        yaw_acceleration = self._yaw_acceleration.value if self.config.settings.yaw_acceleration_channel else None
         measurement = VehicleMeasurement(
-            vx=vx, vy=vy, yaw_rate=imu.yaw_rate, steer=steer, wheel_speeds=speeds, ax=imu.ax, ay=imu.ay
-        )
+            vx=vx, vy=vy, yaw_rate=imu.yaw_rate, steer=steer, wheel_speeds=speeds, ax=imu.ax, ay=imu.ay,
+            yaw_acceleration=yaw_acceleration,
+        )  # fmt: skip
         model = self.estimator.model
         last = self._last_filter_stamp
         filter_due = last is None or t - last >= self.config.estimator_period * (1.0 - PERIOD_TOLERANCE)
