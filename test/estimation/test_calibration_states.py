@@ -203,3 +203,18 @@ def test_calibration_is_held_while_friction_is_observed():
     for k in range(100):
         free.step(0.6 + k * 0.01, measure(*manoeuvre(0.6 + k * 0.01), *MU, rng, 0.1))
     assert np.abs(free.x[calibration] - free.layout.prior[calibration]).max() > 0.01
+
+
+def test_a_restart_on_the_same_car_keeps_the_learned_calibration():
+    # a reconfiguration (a runtime parameter change) restarts the filter; on the same vehicle and tyre its
+    # calibration states start from what they had learned, on another vehicle from their prior
+    from tire_eucb.pipeline.config import pipeline_config
+    from tire_eucb.pipeline.pipeline import Pipeline
+
+    pipeline = Pipeline(pipeline_config({"estimator.calibrate_radius": True}))
+    estimator = pipeline.estimator
+    estimator.x[estimator.layout.radius_scales] = (0.97, 0.98)
+    pipeline.reconfigure(pipeline_config({"estimator.calibrate_radius": True, "estimator.ax_std": 0.4}))
+    np.testing.assert_allclose(pipeline.estimator.x[pipeline.estimator.layout.radius_scales], (0.97, 0.98))
+    pipeline.reconfigure(pipeline_config({"estimator.calibrate_radius": True, "vehicle.mass": 1600.0}))
+    np.testing.assert_allclose(pipeline.estimator.x[pipeline.estimator.layout.radius_scales], (1.0, 1.0))

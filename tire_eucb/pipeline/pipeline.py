@@ -49,13 +49,14 @@ from __future__ import annotations
 
 import math
 from collections import Counter
-from collections.abc import Iterator
+from collections.abc import Iterator, Mapping
 from dataclasses import dataclass, replace
 from typing import Any, Generic, TypeVar
 
 import numpy as np
 from numpy.typing import NDArray
 
+from tire_eucb.estimation.calibration_file import digest
 from tire_eucb.estimation.force_models import wheel_moment
 from tire_eucb.estimation.measurement import VehicleMeasurement
 from tire_eucb.estimation.measurement_model import StepContext
@@ -146,6 +147,9 @@ class Pipeline:
         Vehicle, tyre, estimator settings, names, timeouts, limits.
     """
 
+    config: PipelineConfig
+    """The configuration it runs on."""
+
     def __init__(self, config: PipelineConfig) -> None:
         self.monitors = {topic: InputMonitor(timeout) for topic, timeout in monitor_timeouts(config.timeouts).items()}
         self.forces_published = 0
@@ -159,9 +163,13 @@ class Pipeline:
         self._jumps = StampJumps()
         self._configure(config)
 
-    def _configure(self, config: PipelineConfig) -> None:
-        self.config = config
+    def _configure(self, config: PipelineConfig, learned: Mapping[str, tuple[float, float]] | None = None) -> None:
+        """Run on ``config``; ``learned``: the calibration the filter had, kept if the car is the same."""
         prior = None if config.calibration is None else config.calibration.prior(config.settings)
+        if learned and [digest(config.vehicle), digest(config.tire)] == [digest(self.config.vehicle),
+                                                                         digest(self.config.tire)]:  # fmt: skip
+            prior = {**(prior or {}), **learned}  # a restart on the same car keeps what it learned
+        self.config = config
         self.estimator = FrictionEstimator(config.vehicle, config.tire, config.settings, config.force_model, prior)
         self._moment = wheel_moment(config.force_model_name, config.tire)  # the force model's M_z and the tyre's a
         for topic, timeout in monitor_timeouts(config.timeouts).items():
@@ -183,10 +191,12 @@ class Pipeline:
         """Run on a new configuration from now on (a runtime parameter update).
 
         The filter restarts from its prior: its model changed, so the old
-        estimate and covariance are no longer consistent with it. Counts stay.
+        estimate and covariance are no longer consistent with it; on the same
+        vehicle and tyre its calibration states start from what they learned
+        (doc/calibration_states.md). Counts stay.
         """
         self.resets += 1
-        self._configure(config)
+        self._configure(config, self.estimator.calibration())
 
     def reset(self) -> None:
         """Forget the filter, the latest inputs and the messages waiting in the stamp order; the counts stay.
@@ -197,9 +207,9 @@ class Pipeline:
         self._restart()
 
     def _restart(self) -> None:
-        """Forget the filter and the latest inputs (a confirmed jump back of the stamps); the counts stay."""
+        """Forget the filter and the inputs (a confirmed jump back of the stamps); counts and calibration stay."""
         self.resets += 1
-        self._configure(self.config)
+        self._configure(self.config, self.estimator.calibration())
 
     def feed(self, msg: PipelineInput, source: T, frame: str = "") -> Iterator[Fed[T]]:
         """Take one input message in arrival order: the messages it lets through, in stamp order.
