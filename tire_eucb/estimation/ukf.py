@@ -132,6 +132,7 @@ measured effect of each is in ``doc/honest_friction.md``.
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from typing import NamedTuple
 
 import numpy as np
@@ -149,7 +150,15 @@ from tire_eucb.estimation.measurement_model import Channel, MeasurementModel, St
 from tire_eucb.estimation.process_model import ProcessModel
 from tire_eucb.estimation.relaxation import RelaxedSlips
 from tire_eucb.estimation.report import EstimateReport, Regime
+from tire_eucb.estimation.rolling_radius import (
+    SETTLED_STD,
+    CruiseSlip,
+    free_rolling,
+    radius_measurement,
+    radius_update,
+)
 from tire_eucb.estimation.settings import EstimatorSettings
+from tire_eucb.estimation.slip_excitation import stiffness_excited
 from tire_eucb.estimation.state import VELOCITY_ERRORS, road_change, state_layout
 from tire_eucb.models.brush_tire import BrushTire
 from tire_eucb.models.eucb import eucb_model
@@ -226,6 +235,9 @@ class FrictionEstimator:
         Tuning; default :class:`EstimatorSettings()`.
     force_model : ForceModel, optional
         Tyre model of the measurement function; default EUCB (eq 28).
+    calibration_prior : mapping, optional
+        Learned (value, std) of calibration states by name, their prior instead of the settings'
+        (:mod:`.calibration_file`); default none.
 
     Attributes
     ----------
@@ -249,9 +261,10 @@ class FrictionEstimator:
         tire: BrushTire,
         settings: EstimatorSettings | None = None,
         force_model: ForceModel = eucb_model,
+        calibration_prior: Mapping[str, tuple[float, float]] | None = None,
     ) -> None:
         self.settings = settings = settings or EstimatorSettings()
-        self.layout = layout = state_layout(settings)
+        self.layout = layout = state_layout(settings, calibration_prior)
         self.process = ProcessModel(layout)
         self.model = MeasurementModel(
             vehicle, tire, layout, force_model, settings.v_low, settings.input_stds(), settings.force_model_error
@@ -262,6 +275,9 @@ class FrictionEstimator:
         self._mu_y_states = tuple(layout.mu_y_states.tolist())
         self._velocity_errors = layout.velocity_errors
         self._nuisance = n > self._n_mu  # states after the friction ones
+        self._calibration = layout.calibration  # the calibration states among them (rule 5)
+        self._arms = np.abs(vehicle.wheel_positions()[:, 0])
+        self._stiffness_observable = np.ones(n, dtype=bool)
         self._lower, self._upper = layout.lower, layout.upper
         self._caps = layout.variance
         self._cap_limits = self._caps * (1.0 + CAP_TOLERANCE)
@@ -277,6 +293,8 @@ class FrictionEstimator:
         self._statistics = InnovationStatistics(settings.innovation_window) if settings.innovation_window else None
         self._reference = layout.prior[: self._n_mu] if settings.excitation_at_prior else None  # rule 5's
         self.resets = 0
+        self.cruise_slip = CruiseSlip()
+        """The free-rolling slip from the file's radius (:mod:`.rolling_radius`): a wrong radius's diagnostic."""
         self._initialise()
 
     def _initialise(self) -> None:
@@ -292,6 +310,7 @@ class FrictionEstimator:
             self._demonstrated.reset()
         if self._statistics is not None:
             self._statistics.reset()
+        self.cruise_slip.reset()
 
     @property
     def mu(self) -> FloatArray:
@@ -302,6 +321,12 @@ class FrictionEstimator:
     def std(self) -> FloatArray:
         """Current standard deviation per state [-]."""
         return np.sqrt(self.P.diagonal()[: self._n_mu])
+
+    def calibration(self) -> dict[str, tuple[float, float]]:
+        """The calibration states' estimate, (value, std) by name (:mod:`.calibration_file`); empty without them."""
+        idx = np.flatnonzero(self.layout.calibration)
+        std = np.sqrt(self.P.diagonal())
+        return {self.layout.names[i]: (float(self.x[i]), float(std[i])) for i in idx}
 
     @property
     def velocity_error(self) -> FloatArray:
@@ -342,6 +367,7 @@ class FrictionEstimator:
         self._t = t
         if context is None:
             context = self.model.prepare(measurement)
+        kinematic = context
         context = context._replace(slips=self._relaxed.step(context.slips, dt))
         if self._demonstrated is not None:
             demonstrated = self._demonstrated.step(dt, context)
@@ -352,6 +378,15 @@ class FrictionEstimator:
             self._last_dt = dt
         if math.hypot(measurement.vx, measurement.vy) < self.settings.standstill_speed:
             return self._report(t, reset=reset, standstill=True)
+        if free_rolling(measurement):
+            self.cruise_slip.add(kinematic.slips.kappa, dt)
+            if self.layout.radius_scales.size:
+                self._free_rolling_update(measurement, kinematic)
+        if self.layout.kx_scales.size:
+            calibrated = context._replace(slips=self.model.calibrated(self.x, context)[0])
+            self._stiffness_observable = stiffness_excited(
+                self.layout, calibrated, self.settings, self.model.radii, self._arms
+            )
         innovation = self._innovation(context, dt)
         if innovation is None:
             return self._report(t, reset=reset, rejected_input="measurement model gave a non-finite prediction")
@@ -369,7 +404,7 @@ class FrictionEstimator:
             if self._gated_in_a_row < self.settings.gate_accept_after:
                 return self._report(t, reset=reset, gated=True, innovation=innovation, observed=observed)
             change = True
-            self._draw_sigma_points(self.layout.covariance.copy())
+            self._draw_sigma_points(self._reopened())
             reopened = self._innovation(context, 0.0)
             if reopened is not None:
                 innovation = reopened
@@ -391,6 +426,31 @@ class FrictionEstimator:
         if (p.diagonal() > self._cap_limits).any():
             p = cap_variances(p, self._caps)
         self._draw_sigma_points(p)
+
+    def _reopened(self) -> FloatArray:
+        """P re-opened for a change of friction (rule 6): the friction block at its prior, uncorrelated with the rest.
+
+        The calibration states keep what they learned: a new road is not a new car.
+        """
+        if not self._calibration.any():
+            return self.layout.covariance.copy()
+        n_mu = self._n_mu
+        p = self.P.copy()
+        p[:n_mu, :] = 0.0
+        p[:, :n_mu] = 0.0
+        p[:n_mu, :n_mu] = self.layout.covariance[:n_mu, :n_mu]
+        return p
+
+    def _free_rolling_update(self, measurement: VehicleMeasurement, context: StepContext) -> None:
+        """The kinematic measurement of the radius scales (:mod:`.rolling_radius`), sigma points redrawn."""
+        layout = self.layout
+        kx_scale = self.x[layout.kx_scales] if layout.kx_scales.size else np.ones(2)
+        bias = float(self.x[layout.accel_biases[0]]) if layout.accel_biases.size else 0.0
+        z = radius_measurement(
+            measurement, context, self.model.vehicle.mass, kx_scale, self.model.input_stds, self.model.radii, bias
+        )
+        self.x, p = radius_update(self.x, self.P, layout, z)
+        self._draw_sigma_points(repair_covariance(p))
 
     def _draw_sigma_points(self, p: FloatArray) -> None:
         """Set P (repaired if it is not positive definite) and draw the sigma points about x from it.
@@ -481,14 +541,22 @@ class FrictionEstimator:
         return extra
 
     def _observed(self, innovation: _Innovation) -> NDArray[np.bool_]:
-        """Rule 5 per state: friction states by their excitation, the nuisance states always.
+        """Rule 5 per state: friction by excitation, velocity errors always, calibration while friction is not.
 
         The velocity errors act in the linear range, where the tyre model is at its best and
-        a force error is theirs to explain, not friction's.
+        a force error is theirs to explain, not friction's. The calibration states
+        (doc/calibration_states.md) are slow: learned in the linear range, where friction
+        cannot explain the force, and frozen (considered: their spread stays in S, their gain
+        is zero) where it can, so that the two never trade a force error between them.
         """
         observed = innovation.excitation >= self.settings.excitation_threshold
         observed[self._n_mu :] = True
-        return observed
+        radius = self.layout.radius_scales
+        if radius.size and (self.P.diagonal()[radius] > SETTLED_STD**2).any():
+            observed[: self._n_mu] = False  # an unknown slip offset is a force error friction must not take
+        if self.settings.calibration_hold and observed[: self._n_mu].any():
+            observed[self._calibration] = False
+        return observed & self._stiffness_observable  # the stiffness scales only with enough slip
 
     def _update(self, innovation: _Innovation, observed: NDArray[np.bool_], friction: bool = True) -> None:
         pxz, p_prior, x_prior = innovation.pxz, self.P, self.x
@@ -509,6 +577,7 @@ class FrictionEstimator:
             gain[:n_mu] = 0.0  # frozen: only the nuisance states learn from this step
         else:
             gain[unobserved] = 0.0  # they follow the observed ones instead (rule 5)
+        gain[self._calibration & ~observed] = 0.0  # held: friction observed, or too little slip (rule 5)
         p = p_prior - gain @ pxz.T - pxz @ gain.T + gain @ innovation.covariance @ gain.T
         x = np.minimum(np.maximum(x_prior + gain @ innovation.y, lower), upper)
         if friction and unobserved.size:

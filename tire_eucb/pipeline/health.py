@@ -116,6 +116,8 @@ class PipelineHealth:
     """The latest filter report, None before the first step."""
     imu: ImuHealth
     """The IMU's frame and gravity."""
+    radius_warning: str | None = None
+    """The free-rolling slip's diagnostic (:class:`~tire_eucb.estimation.rolling_radius.CruiseSlip`), None: none."""
 
 
 @dataclass(frozen=True)

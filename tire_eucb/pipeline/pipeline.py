@@ -54,13 +54,14 @@ from __future__ import annotations
 
 import math
 from collections import Counter
-from collections.abc import Iterator
+from collections.abc import Iterator, Mapping
 from dataclasses import dataclass, replace
 from typing import Any, Generic, TypeVar
 
 import numpy as np
 from numpy.typing import NDArray
 
+from tire_eucb.estimation.calibration_file import digest
 from tire_eucb.estimation.force_models import wheel_moment
 from tire_eucb.estimation.measurement import VehicleMeasurement
 from tire_eucb.estimation.measurement_model import StepContext
@@ -75,6 +76,7 @@ from tire_eucb.pipeline.input_table import STEER, input_spec, monitor_timeouts
 from tire_eucb.pipeline.inputs import ImuInput, JointStateInput, OdometryInput, PipelineInput
 from tire_eucb.pipeline.ordering import StampOrder
 from tire_eucb.pipeline.stamp_jumps import StampJumps
+from tire_eucb.pipeline.yaw_acceleration import YawAcceleration
 
 FloatArray = NDArray[np.float64]
 
@@ -155,6 +157,9 @@ class Pipeline:
         Vehicle, tyre, estimator settings, names, timeouts, limits.
     """
 
+    config: PipelineConfig
+    """The configuration it runs on."""
+
     def __init__(self, config: PipelineConfig) -> None:
         self.monitors = {topic: InputMonitor(timeout) for topic, timeout in monitor_timeouts(config.timeouts).items()}
         self.forces_published = 0
@@ -173,9 +178,14 @@ class Pipeline:
         self.imu_frames = ImuFrames(config.imu_mount, self.static_transforms)
         self._configure(config)
 
-    def _configure(self, config: PipelineConfig) -> None:
+    def _configure(self, config: PipelineConfig, learned: Mapping[str, tuple[float, float]] | None = None) -> None:
+        """Run on ``config``; ``learned``: the calibration the filter had, kept if the car is the same."""
+        prior = None if config.calibration is None else config.calibration.prior(config.settings)
+        if learned and [digest(config.vehicle), digest(config.tire)] == [digest(self.config.vehicle),
+                                                                         digest(self.config.tire)]:  # fmt: skip
+            prior = {**(prior or {}), **learned}  # a restart on the same car keeps what it learned
         self.config = config
-        self.estimator = FrictionEstimator(config.vehicle, config.tire, config.settings, config.force_model)
+        self.estimator = FrictionEstimator(config.vehicle, config.tire, config.settings, config.force_model, prior)
         self._moment = wheel_moment(config.force_model_name, config.tire)  # the force model's M_z and the tyre's a
         self.imu_frames.configure(config.imu_mount)
         self.gravity = Gravity(config.gravity)
@@ -190,6 +200,7 @@ class Pipeline:
         self._last_filter_stamp: float | None = None
         self._pending: tuple[float, VehicleMeasurement, StepContext] | None = None
         self.latest_estimate: EstimateReport | None = None
+        self._yaw_acceleration = YawAcceleration()
         self._jumps.clear()
         for monitor in self.monitors.values():
             monitor.restart()
@@ -198,10 +209,12 @@ class Pipeline:
         """Run on a new configuration from now on (a runtime parameter update).
 
         The filter restarts from its prior: its model changed, so the old
-        estimate and covariance are no longer consistent with it. Counts stay.
+        estimate and covariance are no longer consistent with it; on the same
+        vehicle and tyre its calibration states start from what they learned
+        (doc/calibration_states.md). Counts stay.
         """
         self.resets += 1
-        self._configure(config)
+        self._configure(config, self.estimator.calibration())
 
     def reset(self) -> None:
         """Forget the filter, the latest inputs and the messages waiting in the stamp order; the counts stay.
@@ -212,9 +225,9 @@ class Pipeline:
         self._restart()
 
     def _restart(self) -> None:
-        """Forget the filter and the latest inputs (a confirmed jump back of the stamps); the counts stay."""
+        """Forget the filter and the inputs (a confirmed jump back of the stamps); counts and calibration stay."""
         self.resets += 1
-        self._configure(self.config)
+        self._configure(self.config, self.estimator.calibration())
 
     def add_static_transform(self, transform: StaticTransform) -> None:
         """Take one /tf_static transform: the IMU's frame may hang below the base frame (:mod:`.imu_frame`)."""
@@ -320,6 +333,7 @@ class Pipeline:
             resets=self.resets,
             estimate=self.latest_estimate,
             imu=self._imu_health(),
+            radius_warning=self.estimator.cruise_slip.warning(),
         )
 
     def _imu_health(self) -> ImuHealth:
@@ -364,6 +378,7 @@ class Pipeline:
         self._imu_rotation = self.imu_frames.rotation
         sample, gravity_warning = self.gravity.take(base)
         self._latest[topic] = sample
+        self._yaw_acceleration.add(sample.stamp, sample.yaw_rate)
         return StepResult(warnings=tuple(w for w in (frame_warning, gravity_warning) if w is not None))
 
     def _joint_states(self, msg: JointStateInput) -> StepResult:
@@ -394,16 +409,18 @@ class Pipeline:
         odom, imu, steer = self._latest.get("odom"), self._latest.get("imu"), self._steer
         assert isinstance(odom, OdometryInput) and isinstance(imu, ImuInput) and steer is not None  # fresh: received
         vx, vy = _velocity_at(odom, self.gravity.kinematic(imu, self._imu_rotation), imu.yaw_rate, t)
+        yaw_acceleration = self._yaw_acceleration.value if self.config.settings.yaw_acceleration_channel else None
         measurement = VehicleMeasurement(
-            vx=vx, vy=vy, yaw_rate=imu.yaw_rate, steer=steer, wheel_speeds=speeds, ax=imu.ax, ay=imu.ay
-        )
+            vx=vx, vy=vy, yaw_rate=imu.yaw_rate, steer=steer, wheel_speeds=speeds, ax=imu.ax, ay=imu.ay,
+            yaw_acceleration=yaw_acceleration,
+        )  # fmt: skip
         model = self.estimator.model
         last = self._last_filter_stamp
         filter_due = last is None or t - last >= self.config.estimator_period * (1.0 - PERIOD_TOLERANCE)
         context = model.prepare(measurement, for_filter=filter_due)
         if filter_due:
             self._pending = (t, measurement, context)
-        fx, fy = model.wheel_forces(self.estimator.mu, context)
+        fx, fy = model.wheel_forces(self.estimator.x, context)  # the calibration states act too
         mz = np.zeros(4) if self._moment is None else model.wheel_moments(self.estimator.mu, context, *self._moment)
         forces = WheelForces(t, fx, fy, context.fz, context.slips.kappa, context.slips.alpha, mz)
         if not np.isfinite((fx, fy, context.fz, forces.kappa, forces.alpha, mz)).all():
