@@ -77,32 +77,32 @@ tire_eucb_node:
       vy_std: 0.02                # m/s, likewise: 1 mrad of every slip angle at 20 m/s
       velocity_correlation: 1.0   # s, the INS velocity error wanders: estimated as two extra states; 0: white
       yaw_rate_std: 0.002         # rad/s, gyro noise, propagated into R
-      wheel_speed_std: 0.05       # rad/s, ABS sensor jitter, propagated into R
+      wheel_speed_std: 0.15       # rad/s, ABS/CAN wheel speeds: jitter and quantisation (2-3x a sensor's own), into R
       force_model_error: 0.05     # -, EUCB differs from a real tyre by ~5 % of the force below the peak
       relaxation_longitudinal: 0.15 # m, tyre lag in the filter's force prediction (Pacejka 2012 sec. 7.2)
       relaxation_lateral: 0.4     # m; 0 turns the lag off
       standstill_speed: 1.0       # m/s, no update below: slips and steady-state tyre invalid
       per_axle: false             # one (mu_x, mu_y) per axle (4 states) instead of one for the car
-      # Honest friction (doc/honest_friction.md); each off by default, the measured choice in brackets.
-      demonstrated_friction_memory: 0.0 # s, lower bound from the friction the car uses, held this long; 0: off [1.5]
+      # Honest friction (doc/honest_friction.md): no report below the friction the car uses, no evidence from a low estimate
+      demonstrated_friction_memory: 1.5 # s, lower bound from the friction the car uses, held this long; 0: off
       demonstrated_friction_margin: 0.5 # m/s^2, allowance for vibration and bias taken off before that bound
-      excitation_at_prior: false  # judge excitation at max(estimate, prior 0.7): a low estimate is no evidence [true]
-      model_error_correlation: 0.0 # s, the force model's error correlated this long inflates its R; 0: white
-      innovation_window: 0.0      # s, R raised to match the innovations over this window; 0: fixed R
+      excitation_at_prior: true   # judge excitation at max(estimate, prior 0.7): a low estimate is no evidence
+      model_error_correlation: 0.1 # s, the force model's error correlated this long inflates its R; 0: white
+      innovation_window: 2.0      # s, R raised to match the innovations over this window; 0: fixed R
       per_side: false             # one (mu_x, mu_y) per side (left FL, RL; right FR, RR): split friction
-      yaw_acceleration_channel: false # the gyro's derivative as a third channel: the yaw balance (for per_side)
+      yaw_acceleration_channel: true # the gyro's derivative as a third channel: the yaw balance (for per_side)
       # calibration states (doc/calibration_states.md): learned where friction is not observable
       calibration_hold: true      # hold the calibration states while friction is observed (false: a road of known friction)
-      calibrate_radius: false     # a rolling-radius scale per axle (a slip offset), also from free rolling
+      calibrate_radius: true      # a rolling-radius scale per axle (a slip offset), also from free rolling
       radius_scale_std: 0.015     # -, prior: CAN wheel speeds are off by about 1 %
       radius_scale_random_walk: 0.0001 # 1/sqrt(s)
-      calibrate_stiffness: false  # slip-stiffness scales k_x, k_y per axle
+      calibrate_stiffness: false  # slip-stiffness scales k_x, k_y per axle (off: on real-car data they run to their bounds)
       stiffness_scale_std: 0.3    # -, prior: a real tyre's stiffness is known to about 30 %
       stiffness_scale_random_walk: 0.001 # 1/sqrt(s)
-      calibrate_accel_bias: false # accelerometer biases b_x, b_y (grade, bank, mount residue)
+      calibrate_accel_bias: false # accelerometer biases b_x, b_y (off: on real-car data they trade with the radius scales)
       accel_bias_std: 0.5         # m/s^2, prior
       accel_bias_random_walk: 0.01 # m/s^2/sqrt(s)
-      calibrate_steer_offset: false # an offset of the front road-wheel angles
+      calibrate_steer_offset: true # an offset of the front road-wheel angles
       steer_offset_std: 0.0175    # rad, prior: 1 degree
       steer_offset_random_walk: 0.00001 # rad/sqrt(s)
 

@@ -164,9 +164,11 @@ class EstimatorSettings:
     friction does not."""
     yaw_rate_std: float = setting(0.002, "noise of the gyro's yaw rate [rad/s]", 0.0, 1.0)
     """Noise of the yaw rate [rad/s], propagated into R: an automotive gyro."""
-    wheel_speed_std: float = setting(0.05, "noise of each wheel's spin speed [rad/s]", 0.0, 10.0)
-    """Noise of each wheel's spin speed [rad/s], propagated into R: an ABS sensor's tooth
-    period jitter (~0.2 % at 25 rad/s)."""
+    wheel_speed_std: float = setting(0.15, "noise of each wheel's spin speed [rad/s]", 0.0, 10.0)
+    """Noise of each wheel's spin speed [rad/s], propagated into R: an ABS sensor's tooth period
+    jitter (0.05 rad/s, ~0.2 % at 25 rad/s) is not what a car's CAN bus delivers, which adds its
+    quantisation (1/32 km/h), stamp jitter and the wheel's own vibration: 2-3 times that (issue 18's
+    measurement on a real car). 0.15 measured best on the real-car simulator (doc/real_car_estimation.md)."""
     force_model_error: float = setting(0.05, "relative error of the tyre model's force [-]", 0.0, 1.0)
     """Relative error of the force model [-], added to R as ``(force_model_error * z)^2`` per
     channel: EUCB identified from a Magic Formula tyre differs from it by up to ~5 % of the
@@ -187,10 +189,10 @@ class EstimatorSettings:
     """One (mu_x, mu_y) pair per axle (4 states) instead of one for the vehicle (2 states)
     (:mod:`tire_eucb.estimation.state`)."""
     demonstrated_friction_memory: float = setting(
-        0.0, "memory of the demonstrated-friction lower bound [s]; 0: no bound", 0.0, 60.0
+        1.5, "memory of the demonstrated-friction lower bound [s]; 0: no bound", 0.0, 60.0
     )
     """Memory of the lower bound from the friction the car demonstrably uses [s]
-    (:mod:`.demonstrated_friction`); 0 turns the bound off (the default keeps the filter as it was).
+    (:mod:`.demonstrated_friction`); 0 turns the bound off.
 
     The estimate and the sigma points the model sees never go below the largest utilisation of
     the last ``memory`` seconds: the road the car is on now, not the corner of a minute ago.
@@ -204,14 +206,14 @@ class EstimatorSettings:
     2.5 sigma at a window's maximum), an accelerometer bias of 0.3 m/s^2 that nothing removes, and the drag
     model's error. 0.05 g of friction: the bound never exceeds the truth on such data."""
     excitation_at_prior: bool = setting(
-        False, "judge the excitation at the larger of the estimate and the prior friction"
+        True, "judge the excitation at the larger of the estimate and the prior friction"
     )
     """Judge rule 5's excitation at ``max(estimate, prior)`` (:data:`PRIOR_MU`), not at the estimate
     (:mod:`.ukf`): a low estimate's sigma points saturate on any excess slip and make the estimate
     look observable where the tyres use a tenth of their grip, so a state that is excited only at
-    its own low value would confirm itself. Off by default (the filter as it was)."""
+    its own low value would confirm itself. False: the estimate's own excitation (the filter before issue 18)."""
     model_error_correlation: float = setting(
-        0.0, "correlation time of the force model's error [s]; 0: white", 0.0, 60.0
+        0.1, "correlation time of the force model's error [s]; 0: white", 0.0, 60.0
     )
     """Correlation time of the force model's error [s] (``force_model_error``); 0 takes it as white.
 
@@ -223,7 +225,7 @@ class EstimatorSettings:
     Bayley and Hammersley 1946; Bar-Shalom, Li and Kirubarajan 2001, ch. 8 on autocorrelated measurement noise), so
     the model-error part of R is inflated by ``(1 + phi) / (1 - phi)`` (about ``2 tau / dt``)."""
     innovation_window: float = setting(
-        0.0, "window of the innovation covariance matching that scales R [s]; 0: fixed R", 0.0, 600.0
+        2.0, "window of the innovation covariance matching that scales R [s]; 0: fixed R", 0.0, 600.0
     )
     """Window of the covariance matching that raises R when the innovations are larger than the
     filter predicts [s] (:mod:`.innovation_statistics`: Mehra 1972, Mohamed and Schwarz 1999);
@@ -233,7 +235,7 @@ class EstimatorSettings:
     FR, RR on another (split friction, :mod:`tire_eucb.estimation.state`); exclusive with ``per_axle``."""
 
     yaw_acceleration_channel: bool = setting(
-        False, "measure the yaw acceleration (the gyro's derivative): the yaw balance"
+        True, "measure the yaw acceleration (the gyro's derivative): the yaw balance"
     )
     """Give the filter the yaw acceleration, the low-passed derivative of the gyro's yaw rate
     (:mod:`tire_eucb.pipeline.yaw_acceleration`), as a third channel: the yaw balance, which alone tells
@@ -245,7 +247,7 @@ class EstimatorSettings:
     """Hold the calibration states (a zero gain, their spread kept in S) while a friction state is
     observed (:mod:`.ukf`, rule 5), so that friction and calibration never trade a force error; false
     learns them at every step, for a drive on a road of known friction."""
-    calibrate_radius: bool = setting(False, "estimate a rolling-radius scale per axle (a slip offset)")
+    calibrate_radius: bool = setting(True, "estimate a rolling-radius scale per axle (a slip offset)")
     """Estimate each axle's rolling-radius scale ``s`` (true radius ``s R``), a slip offset
     ``kappa' = s (1 + kappa) - 1`` (:mod:`.measurement_model`)."""
     radius_scale_std: float = setting(0.015, "prior standard deviation of the rolling-radius scale [-]", 1e-5, 0.5)
@@ -268,7 +270,7 @@ class EstimatorSettings:
     """Prior standard deviation of each accelerometer bias [m/s^2]: 3 % grade or bank, a 3 degree mount."""
     accel_bias_random_walk: float = setting(0.01, "random walk of the accelerometer biases [m/s^2/sqrt(s)]", 0.0, 10.0)
     """Random walk of each bias [m/s^2/sqrt(s)]: 0.1 m/s^2 in 100 s, a change of grade."""
-    calibrate_steer_offset: bool = setting(False, "estimate an offset of the front road-wheel angles")
+    calibrate_steer_offset: bool = setting(True, "estimate an offset of the front road-wheel angles")
     """Estimate an offset added to the front road-wheel angles (steering-sensor zero, alignment)."""
     steer_offset_std: float = setting(0.0175, "prior standard deviation of the steering offset [rad]", 1e-6, 0.2)
     """Prior standard deviation of the steering offset [rad]: 1 degree."""

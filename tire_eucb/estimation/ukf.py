@@ -125,8 +125,9 @@ Rules, in the order a step applies them
 
 Each step's report names each friction state's regime (:class:`.report.Regime`: updated,
 frozen (held), at_lower_bound, gated, standstill, reset, rejected). Rules 3a-3c and the
-excitation at the prior are off by default, and off the filter is the one above; the
-measured effect of each is in ``doc/honest_friction.md``.
+excitation at the prior are each a setting (on by default since issue 18, chosen on the
+real-car simulator: ``doc/real_car_estimation.md``); off, the filter is the one above, and
+the measured effect of each is in ``doc/honest_friction.md``.
 """
 
 from __future__ import annotations

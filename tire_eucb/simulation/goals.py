@@ -82,30 +82,48 @@ RIGHT_WHEELS = (Wheel.FR, Wheel.RR)
 """The wheels of the right side."""
 
 
-def _truth_mean(name: str, wheels: tuple[Wheel, ...]) -> Callable[[SimulationResult], float | None]:
-    """The mean over ``wheels`` of the truth's per-wheel attribute ``name``, None if the truth has none."""
+def _radius_truth(wheels: tuple[Wheel, ...]) -> Callable[[SimulationResult], float | None]:
+    """The axle's mean true rolling radius over the estimator's (the vehicle file's), None without real-car errors."""
 
     def value(result: SimulationResult) -> float | None:
-        per_wheel = getattr(result.truth, name, None)
-        if per_wheel is None:
-            return None
-        return float(np.mean(np.asarray(per_wheel, dtype=np.float64)[..., list(wheels)]))
+        return None if result.errors is None else float(np.mean(result.errors.radius_scale[list(wheels)]))
 
     return value
 
 
+def _stiffness_truth(result: SimulationResult) -> float | None:
+    """The true slip stiffness over the estimator's tyre file's (the truth's LKX, LKY scale), None without errors."""
+    return None if result.errors is None else result.errors.stiffness_scale
+
+
+def _bias_truth(axis: int) -> Callable[[SimulationResult], float | None]:
+    """The accelerometer's bias along ``axis`` (0 x, 1 y), None without real-car errors."""
+
+    def value(result: SimulationResult) -> float | None:
+        return None if result.errors is None else float(result.errors.accel_bias[axis])
+
+    return value
+
+
+def _steer_offset_truth(result: SimulationResult) -> float | None:
+    """The offset to add to the measured road-wheel angle: minus the sensor's error, None without errors."""
+    return None if result.errors is None else -result.errors.steer_offset
+
+
 CALIBRATION_TRUTH: Mapping[str, Callable[[SimulationResult], float | None]] = {
-    "radius_scale_front": _truth_mean("wheel_radius_scale", FRONT_WHEELS),
-    "radius_scale_rear": _truth_mean("wheel_radius_scale", REAR_WHEELS),
-    "kx_scale_front": _truth_mean("kx_scale", FRONT_WHEELS),
-    "kx_scale_rear": _truth_mean("kx_scale", REAR_WHEELS),
-    "ky_scale_front": _truth_mean("ky_scale", FRONT_WHEELS),
-    "ky_scale_rear": _truth_mean("ky_scale", REAR_WHEELS),
+    "radius_scale_front": _radius_truth(FRONT_WHEELS),
+    "radius_scale_rear": _radius_truth(REAR_WHEELS),
+    "kx_scale_front": _stiffness_truth,
+    "kx_scale_rear": _stiffness_truth,
+    "ky_scale_front": _stiffness_truth,
+    "ky_scale_rear": _stiffness_truth,
+    "accel_bias_x": _bias_truth(0),
+    "accel_bias_y": _bias_truth(1),
+    "steer_offset": _steer_offset_truth,
 }
-"""Calibration state name -> its truth from a run (None: the simulator does not give it). The
-truth's attributes are per wheel (shape (4,) or (n, 4), averaged over the axle): ``wheel_radius_scale``
-the true rolling radius over the estimator's, ``kx_scale``, ``ky_scale`` the true slip stiffness over
-the estimator's tyre file's."""
+"""Calibration state name (:mod:`tire_eucb.estimation.state`) -> its truth from a run's real-car errors
+(:class:`~tire_eucb.simulation.real_car_sensors.RealCarErrors`; None: ideal sensors). The accelerometer
+bias is the sensor's own, in the IMU's frame; what the mount residue, body pitch and roll add is not in it."""
 
 
 @dataclass(frozen=True)

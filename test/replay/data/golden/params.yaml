@@ -1,6 +1,7 @@
 tire_eucb_node:
   ros__parameters:
     tire_file: tire.yaml
+    calibration_file: ''
     force_model: eucb
     joints:
       wheels:
@@ -17,6 +18,14 @@ tire_eucb_node:
       - wheel_fr
       - wheel_rl
       - wheel_rr
+      base: base_link
+    imu:
+      frame: imu_link
+      mount_roll: 0.0
+      mount_pitch: 0.0
+      mount_yaw: 0.0
+      grade_time: 2.0
+      level_time: 0.0
     vehicle:
       mass: 1500.0
       yaw_inertia: 2700.0
@@ -46,12 +55,32 @@ tire_eucb_node:
       vy_std: 0.02
       velocity_correlation: 1.0
       yaw_rate_std: 0.002
-      wheel_speed_std: 0.05
+      wheel_speed_std: 0.15
       force_model_error: 0.05
       relaxation_longitudinal: 0.15
       relaxation_lateral: 0.4
       standstill_speed: 1.0
       per_axle: false
+      demonstrated_friction_memory: 1.5
+      demonstrated_friction_margin: 0.5
+      excitation_at_prior: true
+      model_error_correlation: 0.1
+      innovation_window: 2.0
+      per_side: false
+      yaw_acceleration_channel: true
+      calibration_hold: true
+      calibrate_radius: true
+      radius_scale_std: 0.015
+      radius_scale_random_walk: 0.0001
+      calibrate_stiffness: false
+      stiffness_scale_std: 0.3
+      stiffness_scale_random_walk: 0.001
+      calibrate_accel_bias: false
+      accel_bias_std: 0.5
+      accel_bias_random_walk: 0.01
+      calibrate_steer_offset: true
+      steer_offset_std: 0.0175
+      steer_offset_random_walk: 1.0e-05
     timeouts:
       joint_states: 0.1
       odom: 0.2

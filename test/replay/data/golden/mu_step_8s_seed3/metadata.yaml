@@ -21,20 +21,20 @@ rosbag2_bagfile_information:
   topics_with_message_count:
   - message_count: 800
     topic_metadata:
-      name: /imu
-      offered_qos_profiles: []
-      serialization_format: cdr
-      type: sensor_msgs/msg/Imu
-      type_description_hash: 
-        RIHS01_7d9a00ff131080897a5ec7e26e315954b8eae3353c3f995c55faf71574000b5b
-  - message_count: 800
-    topic_metadata:
       name: /odom
       offered_qos_profiles: []
       serialization_format: cdr
       type: nav_msgs/msg/Odometry
       type_description_hash: 
         RIHS01_3cc97dc7fb7502f8714462c526d369e35b603cfc34d946e3f2eda2766dfec6e0
+  - message_count: 800
+    topic_metadata:
+      name: /imu
+      offered_qos_profiles: []
+      serialization_format: cdr
+      type: sensor_msgs/msg/Imu
+      type_description_hash: 
+        RIHS01_7d9a00ff131080897a5ec7e26e315954b8eae3353c3f995c55faf71574000b5b
   - message_count: 800
     topic_metadata:
       name: /joint_states
