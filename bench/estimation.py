@@ -82,7 +82,24 @@ def _value(x: float) -> float | str:
 SENSOR_MODELS: dict[str, SensorSettings | RealCarSensors | None] = {"ideal": None, "realistic": REALISTIC_SENSORS}
 """The simulator's sensor models by name, passed to ``simulate(sensors=...)``; ``ideal``: its default."""
 
-LAYOUTS: dict[str, dict[str, Any]] = {"vehicle": {}, "per_axle": {"per_axle": True}}
+BEFORE_ISSUE_18: dict[str, Any] = {
+    "demonstrated_friction_memory": 0.0,
+    "excitation_at_prior": False,
+    "model_error_correlation": 0.0,
+    "innovation_window": 0.0,
+    "calibrate_radius": False,
+    "calibrate_steer_offset": False,
+    "yaw_acceleration_channel": False,
+}
+"""The settings that turn off what issue 18 added and turned on: the filter it started from (step cost)."""
+
+LAYOUTS: dict[str, dict[str, Any]] = {
+    "before_issue_18": BEFORE_ISSUE_18,
+    "defaults": {},
+    "per_axle": {"per_axle": True},
+    "per_side": {"per_side": True},
+    "all_states": {"per_side": True, "calibrate_stiffness": True, "calibrate_accel_bias": True},
+}
 """State layouts whose step cost the goals report: name -> the settings that make it."""
 
 QUICK_DURATIONS = {"mu_step": 14.0, "cruise": 10.0}
