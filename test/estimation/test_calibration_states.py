@@ -15,6 +15,7 @@ from tire_eucb.estimation.ukf import FrictionEstimator
 from tire_eucb.vehicle.wheels import Wheel
 
 from .driving import CAR, SETTINGS, TIRE, cruise, manoeuvre, measure
+from .plain_settings import plain
 
 ALL = {"calibrate_radius": True, "calibrate_stiffness": True, "calibrate_accel_bias": True,
        "calibrate_steer_offset": True, "velocity_correlation": 0.0}  # fmt: skip
@@ -34,7 +35,10 @@ def nominal(**values: float) -> np.ndarray:
 def test_every_calibration_state_is_there_after_the_friction_states():
     assert LAYOUT.names == ("mu_x", "mu_y", *CALIBRATION_STATES)
     assert LAYOUT.calibration.tolist() == [False, False] + [True] * len(CALIBRATION_STATES)
-    assert state_layout(SETTINGS).names == ("mu_x", "mu_y", "vx_error", "vy_error")  # the defaults: none
+    # the defaults since issue 18: the radius scales and the steering offset, after the velocity errors
+    assert state_layout(SETTINGS).names == ("mu_x", "mu_y", "vx_error", "vy_error", "radius_scale_front",
+                                            "radius_scale_rear", "steer_offset")  # fmt: skip
+    assert state_layout(plain(SETTINGS)).names == ("mu_x", "mu_y", "vx_error", "vy_error")  # issue 18's off: none
 
 
 def test_a_radius_scale_is_the_slip_offset_it_stands_for():
@@ -100,9 +104,11 @@ def test_per_side_friction_takes_each_sides_wheels():
 
 def test_split_friction_braking_is_told_apart_by_side():
     # braking with the left wheels on 0.3 and the right on 0.9 (truth by wheel, the yaw balance measured):
-    # the per-side filter reads the low side low and the high side higher
+    # the per-side filter reads the low side low and the high side higher. Issue 18's rules off: the
+    # radius scales (on by default) hold friction until free rolling has settled them, which this braking
+    # from the first step never gives (measured: 0.7 on both sides after 2 s; without them 0.31 / 1.04)
     rng = np.random.default_rng(3)
-    est = FrictionEstimator(CAR, TIRE, replace(SETTINGS, per_side=True))
+    est = FrictionEstimator(CAR, TIRE, plain(SETTINGS, per_side=True))
     for k in range(200):
         t = k * 0.01
         kappa = np.array([-0.08, -0.03, -0.08, -0.03])  # the low side slips more at the same brake torque
@@ -152,7 +158,7 @@ def test_the_radius_scales_converge_in_free_rolling(radius_error):
     # cruise each axle's scale is within 0.2 % of the truth, and friction never took the offset for ice
     filter_car = replace(CAR, wheel_radius_front=CAR.wheel_radius_front * radius_error,
                          wheel_radius_rear=CAR.wheel_radius_rear * radius_error)  # fmt: skip
-    settings = replace(SETTINGS, calibrate_radius=True)
+    settings = replace(SETTINGS, calibrate_radius=True)  # the default since issue 18, with its other rules
     est = FrictionEstimator(filter_car, TIRE, settings)
     rng = np.random.default_rng(1)
     lowest = np.inf
@@ -162,10 +168,13 @@ def test_the_radius_scales_converge_in_free_rolling(radius_error):
     scales = est.x[est.layout.radius_scales]
     np.testing.assert_allclose(scales, 1.0 / radius_error, rtol=0.002)
     assert lowest >= 0.69  # held at the prior: a cruise does not excite friction
-    untreated = FrictionEstimator(filter_car, TIRE, SETTINGS)
+    untreated = FrictionEstimator(filter_car, TIRE, plain(SETTINGS))  # the filter before issue 18
+    honest = FrictionEstimator(filter_car, TIRE, replace(SETTINGS, calibrate_radius=False))
     for k in range(100):
-        report = untreated.step(k * 0.01, measure(*cruise(), 1.0, 0.7, rng, 0.1))
+        m = measure(*cruise(), 1.0, 0.7, rng, 0.1)
+        report, honest_report = untreated.step(k * 0.01, m), honest.step(k * 0.01, m)
     assert report.mu_x < 0.3  # without the state the offset reads as ice
+    assert honest_report.mu_x >= 0.69  # unless the honest rules refuse it: no demonstrated use of friction
 
 
 def test_a_wrong_radius_while_cruising_is_named():

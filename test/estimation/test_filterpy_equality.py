@@ -2,9 +2,9 @@
 
 The estimator writes the unscented predict and update out (vectorised model calls, the gate,
 the excitation rule, the road rule), with filterpy's sigma points and ``unscented_transform``
-as its mathematics. On a run where none of its rules acts (every state observed: threshold
-0; every innovation within the gate; no variance at its cap; sigma points within the
-bounds) each step must give the x and P of filterpy 2.0's ``UnscentedKalmanFilter`` with the
+as its mathematics. On a run where none of its rules acts (issue 18's off, :mod:`.plain_settings`; every
+state observed: threshold 0; every innovation within the gate; no variance at its cap; sigma
+points within the bounds) each step must give the x and P of filterpy 2.0's ``UnscentedKalmanFilter`` with the
 same sigma points, the same process model (as ``fx``), Q, measurement model (as ``hx``) and R.
 """
 
@@ -20,6 +20,7 @@ from tire_eucb.estimation.relaxation import RelaxedSlips
 from tire_eucb.estimation.ukf import SIGMA_ALPHA, SIGMA_BETA, SIGMA_KAPPA, FrictionEstimator
 
 from .driving import CAR, SETTINGS, TIRE, manoeuvre, measure
+from .plain_settings import plain
 
 DT = 0.01
 TOLERANCE = 1e-12
@@ -47,7 +48,7 @@ scales' kinematic update is a linear update of its own (:mod:`tire_eucb.estimati
     ids=["vehicle", "axle", "vehicle-velocity", "axle-velocity", "side-calibration"],
 )  # fmt: skip
 def test_predict_and_update_equal_filterpys_ukf(layout):
-    settings = replace(
+    settings = plain(
         SETTINGS, excitation_threshold=0.0, gate_probability=0.999999, initial_std=0.1, velocity_correlation=0.0,
         relaxation_longitudinal=0.15, relaxation_lateral=0.4,
     )  # fmt: skip

@@ -12,6 +12,7 @@ from tire_eucb.estimation.ukf import FrictionEstimator
 from tire_eucb.models.dugoff import dugoff_model
 
 from .driving import CAR, SETTINGS, TIRE, cruise, manoeuvre, measure
+from .plain_settings import plain
 
 DT = 0.01
 NOISE = 0.3
@@ -33,7 +34,9 @@ def run(estimator, truth, t0, t1, motion=manoeuvre, seed=0, with_yaw=False):
 
 
 def test_converges_from_a_wrong_initial_friction():
-    est = FrictionEstimator(CAR, TIRE, replace(SETTINGS, initial_mu=1.3))
+    # the update's convergence alone: excitation judged at the prior and the calibration states (issue 18)
+    # hold a high estimate until the car uses its friction (defaults: 141 updates, 0.74 / 0.49 after 3 s)
+    est = FrictionEstimator(CAR, TIRE, plain(SETTINGS, initial_mu=1.3))
     truth = (0.8, 0.55)
     reports = run(est, lambda _t: truth, 0.0, 3.0)
     assert sum(r.updated for r in reports) > 200
@@ -83,7 +86,9 @@ def test_gate_rejects_a_single_outlier():
 
 
 def test_gate_accepts_a_persisting_change():
-    settings = replace(SETTINGS, gate_accept_after=5)
+    # the gate alone: with the demonstrated-friction bound (issue 18) the estimate may not fall below the dry
+    # road's use for 1.5 s (test_honest_friction), longer than this 0.3 s of ice
+    settings = plain(SETTINGS, gate_accept_after=5)
     est = FrictionEstimator(CAR, TIRE, settings)
     run(est, lambda _t: (1.0, 0.7), 0.0, 1.0)
     reports = run(est, lambda _t: (0.2, 0.15), 1.0, 1.3)  # black ice
@@ -116,7 +121,9 @@ def test_standstill_makes_no_update():
 
 
 def test_reverse_driving_converges():
-    est = FrictionEstimator(CAR, TIRE, replace(SETTINGS, initial_mu=1.2))
+    # the signs of reverse driving alone: at 6 m/s issue 18's rules together hold friction for these 1.5 s in either
+    # direction alike (defaults: no update forward or backward), the filter before them converges
+    est = FrictionEstimator(CAR, TIRE, plain(SETTINGS, initial_mu=1.2))
     reports = run(est, lambda _t: (0.7, 0.5), 0.0, 1.5, motion=lambda t: manoeuvre(t, vx=-6.0))
     assert all(r.reset is False for r in reports)
     assert sum(r.updated for r in reports) > 100

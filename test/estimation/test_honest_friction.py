@@ -2,7 +2,8 @@
 
 The data are driving.py's: a prescribed motion on EUCB tyres of the paper's file, whose
 friction has no load sensitivity and no asymmetry, so that the friction a measured
-acceleration demonstrates is ``(|a| - margin) / g`` for the whole car.
+acceleration demonstrates is ``(|a| - margin) / g`` for the whole car. Each test starts from
+:data:`OFF`, every rule of issue 18 off (:mod:`.plain_settings`), and turns on what it tests.
 """
 
 import math
@@ -18,10 +19,13 @@ from tire_eucb.estimation.ukf import FrictionEstimator
 from tire_eucb.vehicle.parameters import GRAVITY
 
 from .driving import CAR, SETTINGS, TIRE, cruise, manoeuvre, measure
+from .plain_settings import plain
 
 DT = 0.01
 MARGIN = 0.5
-BOUND = replace(SETTINGS, demonstrated_friction_memory=1.5, demonstrated_friction_margin=MARGIN)
+OFF = plain(SETTINGS)
+"""The steady-state tyres' settings with every rule of issue 18 off (the defaults have them on)."""
+BOUND = replace(OFF, demonstrated_friction_memory=1.5, demonstrated_friction_margin=MARGIN)
 
 
 def corner(ay: float, ax: float = 0.0) -> VehicleMeasurement:
@@ -49,7 +53,7 @@ def test_a_low_estimate_is_lifted_to_the_demonstrated_utilisation():
 
 
 def test_without_the_bound_nothing_lifts_a_low_estimate():
-    est = lowered(FrictionEstimator(CAR, TIRE, SETTINGS), 0.1)
+    est = lowered(FrictionEstimator(CAR, TIRE, OFF), 0.1)
     reports = [est.step(k * DT, corner(0.5 * GRAVITY + MARGIN)) for k in range(50)]
     assert reports[-1].mu_y < 0.3
     assert not reports[-1].lower_bound.any()
@@ -86,8 +90,8 @@ def test_a_state_excited_only_at_its_low_value_is_not_updated():
     # friction would feel; at mu 0.15 the sigma points saturate and the statistical slope is large
     vx, vy, r, steer, kappa = cruise(25.0)
     m = measure(vx, vy, r, steer, kappa * 8.0, 1.0, 0.7)
-    judged_low = lowered(FrictionEstimator(CAR, TIRE, SETTINGS), 0.15)
-    judged_high = lowered(FrictionEstimator(CAR, TIRE, replace(SETTINGS, excitation_at_prior=True)), 0.15)
+    judged_low = lowered(FrictionEstimator(CAR, TIRE, OFF), 0.15)
+    judged_high = lowered(FrictionEstimator(CAR, TIRE, replace(OFF, excitation_at_prior=True)), 0.15)
     for k in range(20):
         low, high = judged_low.step(k * DT, m), judged_high.step(k * DT, m)
     assert low.observed.any() and low.updated  # the old rule: the low estimate makes itself observable
@@ -97,7 +101,7 @@ def test_a_state_excited_only_at_its_low_value_is_not_updated():
 
 
 def test_an_excited_state_is_still_updated_when_judged_at_the_prior():
-    est = FrictionEstimator(CAR, TIRE, replace(SETTINGS, excitation_at_prior=True))
+    est = FrictionEstimator(CAR, TIRE, replace(OFF, excitation_at_prior=True))
     rng = np.random.default_rng(0)
     reports = [est.step(k * DT, measure(*manoeuvre(k * DT), 0.8, 0.55, rng, 0.3)) for k in range(300)]
     assert sum(r.updated for r in reports) > 100
@@ -149,8 +153,8 @@ def test_adaptive_noise_never_falls_below_the_configured_one_nor_above_its_cap()
 
 def test_adaptive_noise_in_the_filter_lowers_the_excitation_of_a_vibrating_car():
     # the same manoeuvre with 0.9 m/s^2 of vibration: a filter that knows (adapts R) sees less excitation
-    fixed = FrictionEstimator(CAR, TIRE, SETTINGS)
-    adaptive = FrictionEstimator(CAR, TIRE, replace(SETTINGS, innovation_window=2.0))
+    fixed = FrictionEstimator(CAR, TIRE, OFF)
+    adaptive = FrictionEstimator(CAR, TIRE, replace(OFF, innovation_window=2.0))
     rng = np.random.default_rng(2)
     steady = measure(*cruise(25.0), 0.8, 0.55)
     for k in range(400):  # 4 s of cruise: the innovations are the vibration
@@ -166,7 +170,7 @@ def test_adaptive_noise_in_the_filter_lowers_the_excitation_of_a_vibrating_car()
 
 def test_correlated_model_error_inflates_its_part_of_the_noise():
     tau = 1.0
-    settings = replace(SETTINGS, ax_std=1e-3, ay_std=1e-3, yaw_rate_std=0.0, wheel_speed_std=0.0,
+    settings = replace(OFF, ax_std=1e-3, ay_std=1e-3, yaw_rate_std=0.0, wheel_speed_std=0.0,
                        velocity_correlation=0.0, vx_std=0.0, vy_std=0.0)  # fmt: skip
     white = FrictionEstimator(CAR, TIRE, settings)
     coloured = FrictionEstimator(CAR, TIRE, replace(settings, model_error_correlation=tau))
@@ -184,12 +188,12 @@ def test_correlated_model_error_inflates_its_part_of_the_noise():
 
 
 def test_the_rules_off_are_todays_filter():
-    plain = FrictionEstimator(CAR, TIRE, SETTINGS)
-    off = FrictionEstimator(CAR, TIRE, replace(SETTINGS, demonstrated_friction_margin=0.7))  # memory 0: no bound
+    today = FrictionEstimator(CAR, TIRE, OFF)
+    off = FrictionEstimator(CAR, TIRE, replace(OFF, demonstrated_friction_margin=0.7))  # memory 0: no bound
     rng = np.random.default_rng(4)
     for k in range(200):
         m = measure(*manoeuvre(k * DT), 0.8, 0.55, rng, 0.3)
-        a, b = plain.step(k * DT, m), off.step(k * DT, m)
+        a, b = today.step(k * DT, m), off.step(k * DT, m)
     assert np.array_equal(a.mu, b.mu) and np.array_equal(a.std, b.std)
 
 
@@ -215,7 +219,7 @@ def test_per_axle_each_axle_carries_its_static_share_of_the_lateral_force():
 
 def test_per_axle_mu_x_is_excited_in_straight_braking():
     # the bound credits no axle with longitudinal force, but the use rule reads the car's
-    est = FrictionEstimator(CAR, TIRE, replace(SETTINGS, per_axle=True, excitation_at_prior=True))
+    est = FrictionEstimator(CAR, TIRE, replace(OFF, per_axle=True, excitation_at_prior=True))
     m = measure(20.0, 0.0, 0.0, (0.0, 0.0), np.full(4, -0.05), 0.8, 0.55)
     assert m.ax < -0.4 * GRAVITY
     report = [est.step(k * DT, m) for k in range(5)][-1]

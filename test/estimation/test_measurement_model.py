@@ -3,15 +3,16 @@ import pytest
 
 from tire_eucb.estimation.measurement import VehicleMeasurement
 from tire_eucb.estimation.measurement_model import Channel, MeasurementModel
-from tire_eucb.estimation.settings import EstimatorSettings
 from tire_eucb.estimation.state import state_layout
 from tire_eucb.models.brush import daucb_model
 from tire_eucb.models.dugoff import dugoff_model
 from tire_eucb.vehicle.wheels import steer_angles, wheel_centre_velocities
 
 from .driving import CAR, TIRE, manoeuvre, measure
+from .plain_settings import plain
 
-LAYOUT = state_layout(EstimatorSettings(velocity_correlation=0.0))
+LAYOUT = state_layout(plain(velocity_correlation=0.0))
+"""Friction alone (no calibration states): the states the tests give are (mu_x, mu_y)."""
 
 
 def model(**kwargs):

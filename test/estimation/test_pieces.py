@@ -38,13 +38,15 @@ def test_settings_errors_name_the_setting(field, value, expected):
 
 
 def test_state_layouts_map_wheels_to_states():
-    vehicle = state_layout(EstimatorSettings())
-    assert vehicle.names == ("mu_x", "mu_y", "vx_error", "vy_error")
+    vehicle = state_layout(EstimatorSettings())  # issue 18's defaults: the radius scales and steering offset too
+    assert vehicle.names == ("mu_x", "mu_y", "vx_error", "vy_error", "radius_scale_front", "radius_scale_rear",
+                             "steer_offset")  # fmt: skip
     assert vehicle.friction_names == ("mu_x", "mu_y")
     assert np.all(vehicle.wheel_mu_y == VehicleState.MU_Y)
     np.testing.assert_array_equal(vehicle.velocity_errors, [2, 3])
     axle = state_layout(EstimatorSettings(per_axle=True, velocity_correlation=0.0))
-    assert axle.size == axle.n_friction == 4
+    assert axle.n_friction == 4
+    assert axle.names[4:] == ("radius_scale_front", "radius_scale_rear", "steer_offset")
     np.testing.assert_array_equal(axle.mu_x_states, [AxleState.MU_X_FRONT, AxleState.MU_X_REAR])
     assert axle.velocity_errors.size == 0
     assert axle.wheel_mu_x[Wheel.RL] == AxleState.MU_X_REAR

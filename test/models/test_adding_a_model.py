@@ -14,13 +14,13 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from estimation.plain_settings import plain
 
 from tire_eucb.cli import main
 from tire_eucb.errors import UsageError
 from tire_eucb.estimation.force_models import aligning_moment_unavailable, force_model
 from tire_eucb.estimation.measurement import VehicleMeasurement
 from tire_eucb.estimation.measurement_model import MeasurementModel
-from tire_eucb.estimation.settings import EstimatorSettings
 from tire_eucb.estimation.state import state_layout
 from tire_eucb.kinematics import theoretical_from_practical
 from tire_eucb.models import registry
@@ -110,7 +110,7 @@ def test_the_filter_uses_a_registered_model_over_sigma_points(linear: TireModel)
     assert "linear" in registry.estimator_model_names()
     assert aligning_moment_unavailable("linear", load_brush_tire(PAPER)) == "force model linear gives none"
     vehicle, tire = load_vehicle(CAR), load_brush_tire(PAPER)
-    layout = state_layout(EstimatorSettings(per_axle=False, velocity_correlation=0.0))
+    layout = state_layout(plain(per_axle=False, velocity_correlation=0.0))  # friction alone: (mu_x, mu_y)
     model = MeasurementModel(vehicle, tire, layout, force_model("linear"))
     cornering = VehicleMeasurement(20.0, 0.3, 0.25, (0.04, 0.04), [20.0 / r for r in vehicle.wheel_radii()], 0.0, 4.0)
     context = model.prepare(cornering)
