@@ -6,6 +6,7 @@ from dataclasses import replace
 import numpy as np
 import pytest
 from estimation.driving import CAR, ROOT, manoeuvre, measure
+from estimation.plain_settings import PLAIN_PARAMETERS
 
 from tire_eucb.models.eucb import eucb
 from tire_eucb.pipeline.config import pipeline_config
@@ -42,9 +43,11 @@ def feed(pipeline, t0, t1, dt=0.01, mu=(1.0, 0.7)):
 
 
 def test_published_forces_explain_the_measured_accelerations():
-    # starts at the truth, and without the tyre lag the synthetic data (steady-state tyres) do not have
+    # starts at the truth, and without the tyre lag the synthetic data (steady-state tyres) do not have;
+    # the forces alone, without issue 18's rules (the synthetic wheels have the exact radius)
     p = make_pipeline(
-        **{"estimator.initial_mu": 0.8, "estimator.relaxation_longitudinal": 0.0, "estimator.relaxation_lateral": 0.0}
+        **PLAIN_PARAMETERS,
+        **{"estimator.initial_mu": 0.8, "estimator.relaxation_longitudinal": 0.0, "estimator.relaxation_lateral": 0.0},
     )
     results = [r for r in feed(p, T0, T0 + 1.0, mu=(0.8, 0.8)) if r.forces is not None]
     assert len(results) == 100 and p.forces_published == 100
@@ -204,7 +207,9 @@ def test_a_backwards_time_jump_resets_and_starts_again():
     [("odom", 0.0), ("imu", T0 + 0.5 - 100.0), ("joint_states", T0 + 3600.0), ("odom", 2.0**31 - 1.0)],
 )
 def test_one_message_with_a_wild_stamp_is_dropped_alone_and_the_estimate_kept(topic, stamp):
-    p = make_pipeline(**{"estimator.initial_mu": 0.5})
+    """The estimate goes on from where it was (not restarted): judged on the filter without issue 18's rules,
+    whose moves in 0.5 s of this manoeuvre are small (with them mu_x runs from 0.75 to 1.17, the truth 1.0)."""
+    p = make_pipeline(**PLAIN_PARAMETERS, **{"estimator.initial_mu": 0.5})
     feed(p, T0, T0 + 0.5)
     before = p.estimator.mu.copy()
     odom, imu, joints = messages(T0 + 0.5)

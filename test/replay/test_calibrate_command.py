@@ -9,6 +9,7 @@ import pytest
 from replay.bags import RADIUS, drive_bag
 from tire_eucb.cli import main
 from tire_eucb.estimation.calibration_file import read_calibration
+from tire_eucb.estimation.settings import CALIBRATION_FLAGS
 from tire_eucb.package_files import shipped_file
 from tire_eucb.pipeline.config import pipeline_config
 from tire_eucb.pipeline.parameters import read_params_file, write_params_file
@@ -62,7 +63,8 @@ def test_calibrate_refuses_to_write_over_an_input(tmp_path: Path, capsys) -> Non
 
 def test_calibrate_without_a_calibration_state_is_one_line(tmp_path: Path, capsys) -> None:
     bag = drive_bag(tmp_path / "bag", 1.0)
-    params = calibrating_params(tmp_path / "params.yaml", **{"estimator.calibrate_radius": False})
+    none_on = {f"estimator.{flag}": False for flag in CALIBRATION_FLAGS}  # the radius and steering offset default on
+    params = calibrating_params(tmp_path / "params.yaml", **none_on)
     out = tmp_path / "calibration.yaml"
     assert main(["calibrate", str(bag), "--params", str(params), "--out", str(out)]) == 2
     err = capsys.readouterr().err

@@ -62,9 +62,19 @@ def replay(bag: Path, tmp_path: Path) -> Path:
 
 
 def numbers(path: Path) -> np.ndarray:
+    """The file's numeric columns (friction.csv's regime_x, regime_y are words: :func:`words`)."""
     with path.open(newline="") as handle:
-        rows = list(csv.reader(handle))[1:]
-    return np.array([[float(v) for v in row] for row in rows])
+        header, *rows = list(csv.reader(handle))
+    keep = [i for i, name in enumerate(header) if not name.startswith("regime")]
+    return np.array([[float(row[i]) for i in keep] for row in rows])
+
+
+def words(path: Path) -> list[list[str]]:
+    """The file's word columns, ``regime_*``."""
+    with path.open(newline="") as handle:
+        header, *rows = list(csv.reader(handle))
+    keep = [i for i, name in enumerate(header) if name.startswith("regime")]
+    return [[row[i] for i in keep] for row in rows]
 
 
 def imu_statuses(out: Path) -> list[tuple[int, str, dict[str, str]]]:
@@ -86,6 +96,7 @@ def test_an_imu_turned_90_degrees_in_tf_static_replays_as_an_aligned_one(tmp_pat
     unrotated = replay(weaving_bag(tmp_path / "unrotated", YAW_90, "imu_link"), tmp_path)
     for name in ("forces.csv", "friction.csv"):
         np.testing.assert_allclose(numbers(turned / name), numbers(aligned / name), rtol=1e-6, atol=1e-6)
+        assert words(turned / name) == words(aligned / name)
     assert np.max(np.abs(numbers(unrotated / "forces.csv") - numbers(aligned / "forces.csv"))) > 100.0
     level, message, values = imu_statuses(turned)[-1]
     assert level == 0 and "/tf_static base_link -> imu_link" in message

@@ -4,6 +4,7 @@ import math
 
 import numpy as np
 import pytest
+from estimation.plain_settings import plain
 
 from tire_eucb.estimation.settings import PRIOR_MU
 from tire_eucb.estimation.ukf import FrictionEstimator
@@ -14,14 +15,17 @@ from tire_eucb.simulation.scenarios import SCENARIOS
 
 
 def test_converges_under_braking_on_a_known_friction():
-    """Truth motion, default settings: 1 s after the brakes come on (0.25 g on mu 0.3) the estimate is within 0.05.
+    """Truth motion, the filter before issue 18's rules: 1 s after the brakes come on (0.25 g on mu 0.3) the
+    estimate is within 0.05.
 
     0.05, not less: the true tyre is the Magic Formula, the filter's EUCB; their F_x curves
     differ by up to 10 % below the peak (:mod:`tire_eucb.simulation.estimator_files`), ~0.02 in mu here.
+    Issue 18's defaults hold this stop at the prior 0.7 (excitation 0.69 at the prior with the
+    rolling-radius state's spread, below the threshold 1).
     """
     result = simulate(SCENARIOS["brake_low_mu"], duration=4.0)
     truth = result.truth
-    estimator = FrictionEstimator(estimator_vehicle(result.vehicle, result.tire), result.reference)
+    estimator = FrictionEstimator(estimator_vehicle(result.vehicle, result.tire), result.reference, plain())
     mu = []
     for k in range(truth.t.size):
         mu.append(estimator.step(float(truth.t[k]), truth.measurement(k)).mu_x)

@@ -2,10 +2,10 @@
 
 import numpy as np
 import pytest
+from estimation.plain_settings import PLAIN_PARAMETERS, plain
 
 from tire_eucb.estimation.measurement import VehicleMeasurement
 from tire_eucb.estimation.measurement_model import MeasurementModel
-from tire_eucb.estimation.settings import EstimatorSettings
 from tire_eucb.estimation.state import state_layout
 from tire_eucb.models.brush_tire import load_brush_tire
 from tire_eucb.package_files import shipped_file
@@ -19,7 +19,7 @@ from tire_eucb.simulation.truth_tire import TruthTire
 from tire_eucb.vehicle.wheels import steer_angles, wheel_kinematics
 
 # front wheels braking, rear wheels driving (both signs of the file's mu_x_asymmetry), cornering
-FRICTION_ONLY = state_layout(EstimatorSettings(velocity_correlation=0.0))
+FRICTION_ONLY = state_layout(plain(velocity_correlation=0.0))  # (mu_x, mu_y) alone: no calibration states
 MIXED = VehicleMeasurement(20.0, -0.6, 0.25, (0.04, 0.04), (60.0, 60.5, 68.5, 69.0), -1.0, 4.0)
 
 
@@ -80,7 +80,12 @@ def test_the_truth_tyre_reads_a_low_mu_stop_and_so_does_eucb(low_mu_stop):
 
 
 def test_the_filter_with_the_truth_tyre_converges(low_mu_stop):
-    estimate = run_pipeline(low_mu_stop, TRUTH_TYRE)
+    """Without the model's error the filter reads the road: the filter before issue 18's rules.
+
+    With the defaults (excitation judged at the prior 0.7, the rolling-radius state's spread counted
+    as noise) this stop's excitation is 0.69, below the threshold 1: the estimate stays at 0.7.
+    """
+    estimate = run_pipeline(low_mu_stop, TRUTH_TYRE, PLAIN_PARAMETERS)
     late = estimate.mu_x[estimate.t >= 3.0]
     assert late.size > 50
     assert abs(late.mean() - 0.3) < 0.03

@@ -104,9 +104,9 @@ class WheelForces:
     fz: FloatArray
     """Vertical loads [N]."""
     kappa: FloatArray
-    """Practical longitudinal slips [-]."""
+    """Practical longitudinal slips [-], those of ``fx``, ``fy``: with the calibration states' radius scales and steering offset."""
     alpha: FloatArray
-    """Slip angles [rad]."""
+    """Slip angles [rad], likewise calibrated."""
     mz: FloatArray
     """Aligning moments [N m], ISO-W; zeros when the force model gives none with this tyre
     (:func:`~tire_eucb.estimation.force_models.aligning_moment_unavailable`)."""
@@ -421,8 +421,10 @@ class Pipeline:
         if filter_due:
             self._pending = (t, measurement, context)
         fx, fy = model.wheel_forces(self.estimator.x, context)  # the calibration states act too
-        mz = np.zeros(4) if self._moment is None else model.wheel_moments(self.estimator.mu, context, *self._moment)
-        forces = WheelForces(t, fx, fy, context.fz, context.slips.kappa, context.slips.alpha, mz)
+        calibrated = context._replace(slips=model.calibrated(self.estimator.x, context)[0])  # the slips of fx, fy
+        mz = np.zeros(4) if self._moment is None else model.wheel_moments(self.estimator.mu, calibrated, *self._moment)
+        slips = calibrated.slips
+        forces = WheelForces(t, fx, fy, context.fz, slips.kappa, slips.alpha, mz)
         if not np.isfinite((fx, fy, context.fz, forces.kappa, forces.alpha, mz)).all():
             return self._withhold("the tyre model gave a non-finite force", NON_FINITE_FORCE)
         self.forces_published += 1

@@ -34,7 +34,7 @@ from numpy.typing import NDArray
 from tire_eucb.estimation.force_models import ForceModel
 from tire_eucb.estimation.measurement_model import MeasurementModel, StepContext
 from tire_eucb.estimation.relaxation import RelaxedSlips
-from tire_eucb.estimation.settings import EstimatorSettings
+from tire_eucb.estimation.settings import CALIBRATION_FLAGS, EstimatorSettings
 from tire_eucb.estimation.state import state_layout
 from tire_eucb.models.eucb import eucb_model
 from tire_eucb.simulation.estimator_files import estimator_vehicle
@@ -97,7 +97,8 @@ def friction_floor(result: SimulationResult, force_model: ForceModel = eucb_mode
     """
     settings = EstimatorSettings()
     vehicle = estimator_vehicle(result.vehicle, result.tire)
-    friction_only = state_layout(replace(settings, velocity_correlation=0.0))  # the truth's velocities are exact
+    exact = {"velocity_correlation": 0.0, **dict.fromkeys(CALIBRATION_FLAGS, False)}  # the truth's motion is exact
+    friction_only = state_layout(replace(settings, **exact))
     model = MeasurementModel(vehicle, result.reference, friction_only, force_model, settings.v_low)
     relaxed = RelaxedSlips(settings.relaxation_longitudinal, settings.relaxation_lateral)
     truth = result.truth
