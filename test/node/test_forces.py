@@ -6,6 +6,7 @@ import math
 import time
 from dataclasses import replace
 
+from tire_eucb.estimation.settings import CALIBRATION_FLAGS
 from tire_eucb.package_files import shipped_file
 from tire_eucb.pipeline.config import DEFAULT_TIRE, pipeline_config
 from tire_eucb.pipeline.parameters import read_params_file
@@ -29,7 +30,10 @@ def segment_motion(sample: Sample, segment: int) -> Sample:
 def test_forces_and_friction_equal_the_pipelines(start_node, probe, tmp_path):
     tire = tmp_path / "tire.yaml"  # the default tyre with a half contact length: torque.z carries M_z
     tire.write_text(shipped_file(DEFAULT_TIRE).read_text() + "\na: 0.11\n")
-    node = start_node({"qos.reliable": True, "qos.depth": 1000, "tire_file": str(tire)})
+    # no calibration states: a restart keeps the calibration learned before it as its prior, which a new
+    # pipeline has not learned; the rest of the defaults (issue 18's friction rules, the yaw channel) act
+    no_calibration = {f"estimator.{flag}": False for flag in CALIBRATION_FLAGS}
+    node = start_node({"qos.reliable": True, "qos.depth": 1000, "tire_file": str(tire), **no_calibration})
     probe.wait_for_node(warm_up_stamp=5000.0)  # then the stamps jump back: the node resets, as a new pipeline
     pipeline = Pipeline(pipeline_config(read_params_file(node.params)))
     expected, estimates = {}, {}

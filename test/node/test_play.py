@@ -6,6 +6,9 @@ import subprocess
 import sys
 
 import yaml
+from estimation.plain_settings import PLAIN_PARAMETERS
+
+from tire_eucb.pipeline.parameters import read_params_file, write_params_file
 
 from .harness import seconds, wait_until
 
@@ -24,10 +27,14 @@ def test_friction_converges_on_a_simulated_bag_played_live(start_node, probe, tm
     simulate = _tire_eucb("simulate", "--scenario", SCENARIO, "--duration", "6", "--out", str(bag), timeout=120.0)
     assert simulate.returncode == 0, simulate.stderr
     epoch = float(yaml.safe_load((bag / "simulation.yaml").read_text())["epoch"])
-    # the simulator's own parameter file: its vehicle, and the EUCB tyre identified from its true tyre
+    # the simulator's own parameter file: its vehicle, and the EUCB tyre identified from its true tyre;
+    # the filter before issue 18's rules (the node's live path is tested here: with the defaults the
+    # excitation of this stop judged at the prior 0.7 stays below the threshold and the estimate at 0.7)
+    params = tmp_path / "params.yaml"
+    write_params_file(params, {**read_params_file(bag / "params.yaml"), **PLAIN_PARAMETERS})
     # reliable with a deep queue: on a busy machine a best-effort queue of 10 would lose messages
     node = start_node(
-        params=bag / "params.yaml",
+        params=params,
         ros_args=["-p", "use_sim_time:=true", "-p", "qos.reliable:=true", "-p", "qos.depth:=1000"],
     )
     probe.wait_for_node(warm_up=False)

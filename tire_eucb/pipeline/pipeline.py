@@ -104,7 +104,8 @@ class WheelForces:
     fz: FloatArray
     """Vertical loads [N]."""
     kappa: FloatArray
-    """Practical longitudinal slips [-], those of ``fx``, ``fy``: with the calibration states' radius scales and steering offset."""
+    """Practical longitudinal slips [-], those ``fx``, ``fy`` are computed at: with the calibration
+    states' radius scales and steering offset."""
     alpha: FloatArray
     """Slip angles [rad], likewise calibrated."""
     mz: FloatArray
