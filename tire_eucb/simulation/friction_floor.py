@@ -34,7 +34,7 @@ from numpy.typing import NDArray
 from tire_eucb.estimation.force_models import ForceModel
 from tire_eucb.estimation.measurement_model import MeasurementModel, StepContext
 from tire_eucb.estimation.relaxation import RelaxedSlips
-from tire_eucb.estimation.settings import CALIBRATION_FLAGS, EstimatorSettings
+from tire_eucb.estimation.settings import EstimatorSettings
 from tire_eucb.estimation.state import state_layout
 from tire_eucb.models.eucb import eucb_model
 from tire_eucb.simulation.estimator_files import estimator_vehicle
@@ -97,8 +97,12 @@ def friction_floor(result: SimulationResult, force_model: ForceModel = eucb_mode
     """
     settings = EstimatorSettings()
     vehicle = estimator_vehicle(result.vehicle, result.tire)
-    exact = {"velocity_correlation": 0.0, **dict.fromkeys(CALIBRATION_FLAGS, False)}  # the truth's motion is exact
-    friction_only = state_layout(replace(settings, **exact))
+    friction_only = state_layout(
+        replace(
+            settings, velocity_correlation=0.0, calibrate_radius=False, calibrate_stiffness=False,
+            calibrate_accel_bias=False, calibrate_steer_offset=False,
+        )
+    )  # fmt: skip  # the truth's velocities, radii and steering are exact: (mu_x, mu_y) alone
     model = MeasurementModel(vehicle, result.reference, friction_only, force_model, settings.v_low)
     relaxed = RelaxedSlips(settings.relaxation_longitudinal, settings.relaxation_lateral)
     truth = result.truth
