@@ -97,7 +97,12 @@ def friction_floor(result: SimulationResult, force_model: ForceModel = eucb_mode
     """
     settings = EstimatorSettings()
     vehicle = estimator_vehicle(result.vehicle, result.tire)
-    friction_only = state_layout(replace(settings, velocity_correlation=0.0))  # the truth's velocities are exact
+    friction_only = state_layout(
+        replace(
+            settings, velocity_correlation=0.0, calibrate_radius=False, calibrate_stiffness=False,
+            calibrate_accel_bias=False, calibrate_steer_offset=False,
+        )
+    )  # fmt: skip  # the truth's velocities, radii and steering are exact: (mu_x, mu_y) alone
     model = MeasurementModel(vehicle, result.reference, friction_only, force_model, settings.v_low)
     relaxed = RelaxedSlips(settings.relaxation_longitudinal, settings.relaxation_lateral)
     truth = result.truth
