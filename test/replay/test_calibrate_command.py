@@ -76,3 +76,21 @@ def test_calibrate_a_missing_bag_is_one_line(tmp_path: Path, capsys) -> None:
     out = tmp_path / "calibration.yaml"
     assert main(["calibrate", str(tmp_path / "nothing"), "--params", str(params), "--out", str(out)]) == 2
     assert capsys.readouterr().err.count("\n") == 1 and not out.exists()
+
+
+def test_calibrate_refuses_an_out_inside_a_bag_or_over_the_tyre_file(tmp_path: Path, capsys) -> None:
+    """A bag's own files (its recording, its metadata, a file beside them, a link into it) and the
+    tire_file the parameters name are never an output: one line, exit 2, every byte as it was."""
+    bag = drive_bag(tmp_path / "bag", 1.0)
+    tire = tmp_path / "tire.yaml"
+    tire.write_bytes(shipped_file("config/tires/paper_sim.yaml").read_bytes())
+    params = calibrating_params(tmp_path / "params.yaml", tire_file=str(tire))
+    recording = {path: path.read_bytes() for path in bag.iterdir()}
+    (tmp_path / "link").symlink_to(next(iter(recording)))
+    outs = [*recording, bag / "new.yaml", tmp_path / "link", tire]
+    for out in outs:
+        assert main(["calibrate", str(bag), "--params", str(params), "--out", str(out)]) == 2, out
+        err = capsys.readouterr().err
+        assert err.count("\n") == 1 and ("inside the bag" in err or "not writing over an input" in err), err
+    assert {path: path.read_bytes() for path in bag.iterdir()} == recording
+    assert tire.read_bytes() == shipped_file("config/tires/paper_sim.yaml").read_bytes()

@@ -19,7 +19,7 @@ from dataclasses import dataclass, replace
 from pathlib import Path
 
 from tire_eucb.bag.reader import BagReader
-from tire_eucb.errors import BagError, UsageError
+from tire_eucb.errors import BagError, OutputError, UsageError
 from tire_eucb.estimation.calibration_file import Calibration, digest, write_calibration
 from tire_eucb.estimation.settings import CALIBRATION_FLAGS
 from tire_eucb.output_rule import refuse_overwriting
@@ -60,7 +60,9 @@ def calibrate_bags(
         raise UsageError(f"{source}: no calibration state is on: set one of {flags} to true")
     inputs = [("bag", bag) for bag in bags] + [("--params", params), ("calibration_file", config.calibration_file)]
     inputs += [("the bag's parameter file", (bag if bag.is_dir() else bag.parent) / BAG_PARAMS) for bag in bags]
+    inputs += [("tire_file", config.tire_file)]
     refuse_overwriting([("--out", out)], inputs)
+    refuse_inside_a_bag(out, bags)
     calibration, steps = config.calibration, 0
     for bag in bags:
         pipeline = Pipeline(replace(config, calibration=calibration))
@@ -82,3 +84,17 @@ def calibrate_bags(
     assert calibration is not None
     written = write_calibration(out, calibration.states, config.vehicle, config.tire)
     return CalibrationResult(written, steps)
+
+
+def refuse_inside_a_bag(out: Path, bags: Sequence[Path]) -> None:
+    """Refuse an ``out`` inside a bag folder (after links): a bag's files are its recording, never an output.
+
+    Raises
+    ------
+    OutputError
+        If ``out``, its links followed, lies in one of the ``bags`` that is a folder.
+    """
+    target = out.resolve()
+    for bag in bags:
+        if bag.is_dir() and target.is_relative_to(bag.resolve()):
+            raise OutputError(f"--out {out} is inside the bag {bag}; not writing into a recording")
