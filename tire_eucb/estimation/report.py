@@ -30,8 +30,10 @@ class Regime(Enum):
     """The estimate sits at the friction the car demonstrably uses (:mod:`.demonstrated_friction`):
     the measurement says at least this much, and the model would read less."""
     FROZEN = "frozen"
-    """Held: the measurement does not excite the state enough to observe it; its variance grows back
-    towards the prior's."""
+    """Not observed: the measurement does not excite the state enough, so its gain is zero; it is held
+    (its variance growing back towards the prior's) or, when a friction state of its road was updated
+    in the same step, scaled with that road's relative change (:mod:`.ukf`, rule 5), so a frozen
+    mu_y follows a braking mu_x down."""
     UPDATED = "updated"
     """The measurement updated the state."""
 
