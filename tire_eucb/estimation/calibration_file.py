@@ -82,6 +82,13 @@ def digest(item: VehicleParameters | BrushTire) -> str:
     return hashlib.sha256(text.encode()).hexdigest()[:12]
 
 
+_BOUNDS = {
+    s.name: (s.lower, s.upper)
+    for s in calibration_states(replace(EstimatorSettings(), **dict.fromkeys(CALIBRATION_FLAGS, True)))
+}
+"""Each calibration state's bounds (:mod:`.state`): a file's value outside them is refused."""
+
+
 def read_calibration(path: str | Path, vehicle: VehicleParameters, tire: BrushTire) -> Calibration:
     """The calibration of ``path``, checked against the vehicle and tyre it is for.
 
@@ -128,6 +135,11 @@ def read_calibration(path: str | Path, vehicle: VehicleParameters, tire: BrushTi
                 f"{path}: unknown state {excerpt(name)} (known: {', '.join(CALIBRATION_STATES)})"
             )
         value, std = _value_and_std(path, name, entry)
+        lower, upper = _BOUNDS[str(name)]
+        if not lower <= value <= upper:
+            raise CalibrationFileError(
+                f"{path}: state {name!r}: value {excerpt(value)} is outside the state's bounds [{lower:g}, {upper:g}]"
+            )
         out[str(name)] = (value, std)
     return Calibration(str(data["vehicle"]), str(data["tire"]), learned, out)
 
