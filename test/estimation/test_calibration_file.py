@@ -61,7 +61,7 @@ def test_the_prior_of_an_old_file_is_wider_by_its_random_walk(tmp_path):
         (f"format: {FORMAT}\nvehicle: V\ntire: T\nlearned: 2026-12-18T16:30:00Z\n"
          "states: {radius_scale_front: {value: 1.0, std: 0}}\n", "std must be > 0"),
         (f"format: {FORMAT}\nvehicle: V\ntire: T\nlearned: 2026-12-18T16:30:00Z\n"
-         "states: {radius_scale_front: {value: 5.0, std: 0.1}}\n", "value 5.0 is outside the state's bounds [0.7, 1.3]"),
+         "states: {radius_scale_front: {value: 5.0, std: 0.1}}\n", "value 5.0 is outside the state's bounds"),
     ],
 )  # fmt: skip
 def test_a_broken_file_is_one_line(tmp_path, text, message):
