@@ -19,6 +19,10 @@ ROOT = Path(__file__).resolve().parents[2]
             ["simulate", "--scenario", "cruise", "--out", "bag", "--tire", str(ROOT / "config/tires/paper_sim.yaml")],
             "the simulated tyre is a Magic Formula .tir file",
         ),
+        (
+            ["simulate", "--scenario", "cruise", "--out", "bag", "--no-tf-static"],
+            "--no-tf-static needs --sensors realistic",
+        ),
         (["demo", "--out", "demo", "--seed", "-3"], "--seed must be >= 0, got -3"),
         (["demo", "--out", "demo", "--duration", "inf"], "--duration must be in (0, 3600] s, got inf"),
     ],

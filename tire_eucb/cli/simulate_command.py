@@ -80,6 +80,8 @@ def run(args: argparse.Namespace) -> int:
     _check_out(out)
     require_duration("--duration", args.duration)
     require_non_negative("--seed", args.seed)
+    if args.no_tf_static and not isinstance(SENSOR_MODELS[args.sensors], RealCarSensors):
+        raise UsageError(f"--no-tf-static needs --sensors realistic (the {args.sensors} IMU has no mount to leave out)")
     if args.tire is not None and Path(args.tire).suffix.lower() != ".tir":
         raise UsageError(f"--tire {args.tire}: the simulated tyre is a Magic Formula .tir file")
     made = make_missing(out.parent)
