@@ -45,6 +45,12 @@ def test_calibrate_writes_the_learned_radius_and_a_replay_starts_from_it(tmp_pat
     layout = pipeline.estimator.layout
     assert pipeline.estimator.x[layout.radius_scales] == pytest.approx(RADIUS / WRONG_RADIUS, rel=0.002)
     assert main(["replay", str(bag), "--params", str(second), "--out", str(tmp_path / "replay")]) == 0
+    summary = (tmp_path / "replay" / "summary.txt").read_text()
+    assert f"calibration: {out}, learned " in summary and "radius_scale_front 0.95" in summary
+    missing = calibrating_params(tmp_path / "missing.yaml", calibration_file=str(tmp_path / "not_yet.yaml"))
+    assert main(["replay", str(bag), "--params", str(missing), "--out", str(tmp_path / "replay_missing")]) == 0
+    summary = (tmp_path / "replay_missing" / "summary.txt").read_text()
+    assert f"calibration: {tmp_path / 'not_yet.yaml'} is not there yet" in summary
     out.write_text("format: not a calibration\n")
     assert main(["replay", str(bag), "--params", str(second), "--out", str(tmp_path / "replay2")]) == 2
     err = capsys.readouterr().err

@@ -43,7 +43,7 @@ from tire_eucb.replay.outputs import FORCES_CSV, FRICTION_CSV, PARTIAL, RESULTS_
 from tire_eucb.replay.report_figure import REPORT_PNG, draw_report
 from tire_eucb.replay.scoring import Score, TruthScorer, excited
 from tire_eucb.replay.series import BinnedSeries
-from tire_eucb.replay.summary import ReplayFacts, ReplayStatistics, summary_text
+from tire_eucb.replay.summary import ReplayFacts, ReplayStatistics, calibration_note, summary_text
 from tire_eucb.vehicle.wheels import WHEEL_NAMES
 
 SUMMARY_TXT = "summary.txt"
@@ -382,6 +382,7 @@ def _finish(
     facts = ReplayFacts(
         bag=str(bag),
         params=params_source,
+        calibration=calibration_note(state.pipeline.config),
         status=status,
         bag_seconds=processed,
         stretches=state.processed.stretches,

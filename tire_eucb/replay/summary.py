@@ -15,6 +15,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from tire_eucb.estimation.report import EstimateReport
+from tire_eucb.pipeline.config import PipelineConfig
 from tire_eucb.pipeline.health import PipelineHealth
 from tire_eucb.pipeline.input_table import ROLES
 from tire_eucb.pipeline.pipeline import WheelForces
@@ -134,6 +135,8 @@ class ReplayFacts:
 
     bag: str
     params: str
+    calibration: str
+    """What became of ``calibration_file`` (:func:`calibration_note`)."""
     status: str
     """``complete``, ``interrupted ...`` or ``stopped early: ...``."""
     bag_seconds: float
@@ -255,6 +258,7 @@ def summary_text(facts: ReplayFacts, stats: ReplayStatistics, friction: BinnedSe
         f"tire-eucb replay of {facts.bag}",
         f"status: {facts.status}",
         f"parameters: {facts.params}",
+        f"calibration: {facts.calibration}",
         f"processed {facts.bag_seconds:.2f} s of input time{jumps}; messages read: {counts}",
         *_inputs_lines(stats, facts.health, friction.t0),
         *_forces_lines(stats, facts.health),
@@ -265,3 +269,14 @@ def summary_text(facts: ReplayFacts, stats: ReplayStatistics, friction: BinnedSe
     lines += [f"warning: {w}" for w in facts.warnings]
     lines.append(f"outputs: {facts.outputs}")
     return "\n".join(lines) + "\n"
+
+
+def calibration_note(config: PipelineConfig) -> str:
+    """One line on ``calibration_file``: none given, not there yet, or read (when learned, the values)."""
+    path, calibration = config.calibration_file, config.calibration
+    if path is None:
+        return "none (calibration_file is empty)"
+    if calibration is None:
+        return f"{path} is not there yet: the calibration states start from their priors"
+    values = ", ".join(f"{name} {value:.5g}" for name, (value, _) in calibration.states.items())
+    return f"{path}, learned {calibration.learned.isoformat()}: {values or 'no state'}"
