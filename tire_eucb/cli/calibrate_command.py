@@ -5,7 +5,8 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from tire_eucb.bag.reader import DEFAULT_TOPICS, parse_topic_remaps
+from tire_eucb.bag.reader import parse_topic_remaps
+from tire_eucb.cli.replay_command import add_topic_option
 from tire_eucb.replay.calibrate import calibrate_bags
 
 
@@ -20,14 +21,7 @@ def add_parser(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) 
     parser.add_argument("--params", type=Path, help="node parameter file (default: the bag's params.yaml, else "
                         "the shipped defaults); must switch a calibration state on")  # fmt: skip
     parser.add_argument("--out", required=True, type=Path, help="calibration file to write (YAML)")
-    parser.add_argument(
-        "--topic",
-        action="append",
-        default=[],
-        metavar="ROLE=NAME",
-        help=f"bag topic of a role, repeatable; roles and defaults: "
-        f"{', '.join(f'{k}={v}' for k, v in DEFAULT_TOPICS.items())}",
-    )
+    add_topic_option(parser)
     parser.set_defaults(run=run)
 
 

@@ -32,6 +32,13 @@ def add_parser(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) 
     parser.add_argument(
         "--params", type=Path, help="node parameter file (default: the bag's params.yaml, else the shipped defaults)"
     )
+    add_topic_option(parser)
+    parser.add_argument("--jobs", type=int, default=1, help="bags replayed in parallel (processes); default 1")
+    parser.set_defaults(run=run)
+
+
+def add_topic_option(parser: argparse.ArgumentParser) -> None:
+    """The ``--topic ROLE=NAME`` option of the commands that read bags (``replay``, ``calibrate``)."""
     parser.add_argument(
         "--topic",
         action="append",
@@ -40,8 +47,6 @@ def add_parser(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) 
         help=f"bag topic of a role, repeatable; roles and defaults: "
         f"{', '.join(f'{k}={v}' for k, v in DEFAULT_TOPICS.items())}",
     )
-    parser.add_argument("--jobs", type=int, default=1, help="bags replayed in parallel (processes); default 1")
-    parser.set_defaults(run=run)
 
 
 def run(args: argparse.Namespace) -> int:
