@@ -46,7 +46,15 @@ from tire_eucb.simulation.imu_model import (
     specific_force_in_imu,
     vibration,
 )
-from tire_eucb.simulation.sensors import ORDER, STEER_JOINTS, WHEEL_JOINTS, MotionRecord, gauss_markov, period_mean
+from tire_eucb.simulation.sensors import (
+    ORDER,
+    STEER_JOINTS,
+    WHEEL_JOINTS,
+    MotionRecord,
+    gauss_markov,
+    period_mean,
+    tick_indices,
+)
 from tire_eucb.vehicle.wheels import N_WHEELS
 
 FloatArray = NDArray[np.float64]
@@ -243,7 +251,7 @@ def imu_messages(
     """The IMU's messages in ``imu_link`` (:mod:`.imu_model`), at ``imu_rate`` on its own clock."""
     s = settings
     every = round(1.0 / (s.imu_rate * record.dt))
-    ticks = np.arange(every, record.n, every)
+    ticks = tick_indices(record, s.imu_rate)
     mount = errors.mount
     force = period_mean(specific_force_in_imu(record.ax, record.ay, attitude, mount), ticks, every)
     force += errors.accel_bias + rng.normal(0.0, s.accel_std, force.shape)
@@ -273,8 +281,7 @@ def ins_odometry_messages(
 ) -> list[OdometryInput]:
     """Body-frame velocity and yaw rate of a GNSS/INS at ``odom_rate`` with wander, stamps jittered."""
     s = settings
-    every = round(1.0 / (s.odom_rate * record.dt))
-    ticks = np.arange(every, record.n, every)
+    ticks = tick_indices(record, s.odom_rate)
     correlation = s.velocity_correlation * s.odom_rate
     vx = record.vx[ticks] + gauss_markov(rng, ticks.size, s.velocity_std, correlation)
     vy = record.vy[ticks] + gauss_markov(rng, ticks.size, s.velocity_std, correlation)
